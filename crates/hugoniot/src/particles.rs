@@ -41,6 +41,9 @@ pub struct Particles<const D: usize> {
     pub body: Vec<u16>,
     /// Position at t = 0 (probes pick their particle by it).
     pub x_initial: Vec<Vector<D>>,
+    /// Artificial-viscosity coefficient alpha_i of the viscosity switch (empty when the
+    /// scenario has no switch: every pair then uses the scenario's alpha).
+    pub av_alpha: Vec<f64>,
 }
 
 impl<const D: usize> Particles<D> {
@@ -71,6 +74,7 @@ impl<const D: usize> Particles<D> {
         self.material.truncate(n);
         self.body.truncate(n);
         self.x_initial.truncate(n);
+        self.av_alpha.truncate(n);
     }
 
     /// Append a copy of particle `i` with position, velocity and tensors mapped by the
@@ -103,6 +107,9 @@ impl<const D: usize> Particles<D> {
         self.damage.push(self.damage[i]);
         self.material.push(self.material[i]);
         self.body.push(self.body[i]);
+        if !self.av_alpha.is_empty() {
+            self.av_alpha.push(self.av_alpha[i]);
+        }
     }
 }
 

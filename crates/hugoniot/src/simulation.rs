@@ -8,7 +8,7 @@ use crate::material::{Failure, Material, Strength};
 use crate::neighbors::NeighborList;
 use crate::particles::Particles;
 use crate::physics::{kinematics::kinematics, momentum_energy::momentum_energy, Rates, SphParams};
-use crate::scenario::ContactModel;
+use crate::scenario::{ContactModel, ViscositySwitch};
 use crate::scenario::{DensityMethod, Loaded, ScenarioError};
 use crate::strength::{self, StrengthState};
 use crate::timing::{Lap, StageTimes};
@@ -132,6 +132,10 @@ impl<const D: usize> Simulation<D> {
             contact_speed: Vec::new(),
             stage_times: StageTimes::default(),
         };
+        if let ViscositySwitch::MorrisMonaghan { .. } = sim.params.viscosity.switch {
+            // Start at the full alpha: the first contact is damped as without the switch.
+            sim.particles.av_alpha = vec![sim.params.viscosity.alpha; n];
+        }
         sim.update_eos();
         sim.contact_speed = sim.particles.sound_speed.clone();
         sim.evaluate();
@@ -442,12 +446,36 @@ impl<const D: usize> Simulation<D> {
             self.update_eos();
         }
         self.stage_times.constitutive += clock.lap();
+        self.evolve_viscosity_switch(dt);
         self.time += dt;
         self.steps += 1;
         self.check_state()?;
         self.dt_stable = self.stable_dt();
         self.stage_times.integration += clock.lap();
         Ok(())
+    }
+
+    /// The Morris-Monaghan switch: each alpha_i over the step, with div v at its end.
+    fn evolve_viscosity_switch(&mut self, dt: f64) {
+        let ViscositySwitch::MorrisMonaghan { alpha_min, decay } = self.params.viscosity.switch
+        else {
+            return;
+        };
+        let alpha_max = self.params.viscosity.alpha;
+        let p = &mut self.particles;
+        let grad = &self.rates.grad_v;
+        let n = grad.len();
+        p.av_alpha[..n]
+            .par_iter_mut()
+            .zip(p.h[..n].par_iter())
+            .zip(p.sound_speed[..n].par_iter())
+            .zip(grad.par_iter())
+            .for_each(|(((a, &h), &c), g)| {
+                let div_v: f64 = (0..D).map(|k| g[k][k]).sum();
+                *a = crate::physics::monaghan_viscosity::switch_alpha(
+                    *a, alpha_min, alpha_max, decay, h, c, div_v, dt,
+                );
+            });
     }
 
     fn save_strength(&mut self) {

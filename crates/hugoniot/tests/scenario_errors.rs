@@ -83,7 +83,8 @@ fn plate_impact_parses_with_defaults() {
         scenario::Viscosity {
             alpha: 1.0,
             beta: 1.0,
-            eta: 0.1
+            eta: 0.1,
+            switch: scenario::ViscositySwitch::None,
         }
     );
     assert_eq!(s.sph.xsph, 0.0);
@@ -430,4 +431,32 @@ fn library_material_merge() {
     assert_eq!(m.eos, lib.eos);
     assert_eq!(m.strength, lib.strength);
     assert_eq!(m.source, lib.source);
+}
+
+#[test]
+fn viscosity_switch_parses_echoes_and_is_checked() {
+    let text = plate_with(
+        "[time]\nend = 8.0e-6\n",
+        "[time]\nend = 8.0e-6\n\n[sph]\nviscosity = { alpha = 1.5, beta = 3.0, switch = \"morris_monaghan\", alpha_min = 0.1 }\n",
+    );
+    let l = scenario::parse(&text, None).unwrap();
+    assert_eq!(
+        l.scenario.sph.viscosity.switch,
+        scenario::ViscositySwitch::MorrisMonaghan {
+            alpha_min: 0.1,
+            decay: 0.2
+        }
+    );
+    // The echo parses back to the same switch.
+    let echo = scenario::to_toml(&l.scenario);
+    let again = scenario::parse(&echo, None).unwrap();
+    assert_eq!(again.scenario.sph.viscosity, l.scenario.sph.viscosity);
+    // alpha_min above alpha, a switch parameter without the switch, an unknown switch.
+    let e = err(&text.replace("alpha_min = 0.1", "alpha_min = 2.0"));
+    assert!(e.to_string().contains("alpha_min"), "{e}");
+    let e = err(&text.replace("switch = \"morris_monaghan\", ", ""));
+    assert!(e.to_string().contains("alpha_min"), "{e}");
+    assert!(e.to_string().contains("morris_monaghan"), "{e}");
+    let e = err(&text.replace("morris_monaghan", "balsara"));
+    assert!(e.to_string().contains("switch"), "{e}");
 }

@@ -38,6 +38,12 @@ pub fn momentum_energy<const D: usize>(
     let corr = &rates.correction;
     let art = &rates.art_stress;
     let split = rates.wall_ghost_start;
+    let switched = !p.av_alpha.is_empty();
+    let inv_alpha_max = if visc.alpha > 0.0 {
+        1.0 / visc.alpha
+    } else {
+        0.0
+    };
     let results: Vec<([f64; D], f64, f64, [f64; D])> = (0..n)
         .into_par_iter()
         .map(|i| {
@@ -72,14 +78,22 @@ pub fn momentum_energy<const D: usize>(
                 }
                 let vij = sub(&vi, &p.v[j]);
                 let vx = dot(&vij, &xij);
+                // With the viscosity switch the pair uses the mean of the two alphas, and
+                // beta scaled with it.
+                let (alpha, beta) = if switched {
+                    let a = 0.5 * (p.av_alpha[i] + p.av_alpha[j]);
+                    (a, visc.beta * a * inv_alpha_max)
+                } else {
+                    (visc.alpha, visc.beta)
+                };
                 let (pi, mu) = pi_ij(
                     vx,
                     r2,
                     hij,
                     0.5 * (p.sound_speed[i] + p.sound_speed[j]),
                     0.5 * (p.rho[i] + p.rho[j]),
-                    visc.alpha,
-                    visc.beta,
+                    alpha,
+                    beta,
                     visc.eta,
                 );
                 max_mu = max_mu.max(-mu);

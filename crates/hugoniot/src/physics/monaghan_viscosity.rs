@@ -24,9 +24,62 @@ pub fn pi_ij(
     ((-alpha * c_bar * mu + beta * mu * mu) / rho_bar, mu)
 }
 
+/// One step of the Morris & Monaghan (1997) switch for particle i:
+///
+///   d alpha/dt = -(alpha - alpha_min) / tau + S (alpha_max - alpha),
+///   tau = h / (decay c),  S = max(-div v, 0),
+///
+/// integrated backward-Euler over dt (stable for any dt, and alpha stays in
+/// [alpha_min, alpha_max]). In steady, smooth compression such as the stagnation flow of a
+/// jet on a wall, alpha settles at alpha_min + tau S (alpha_max - alpha): a few per cent of
+/// alpha_max, where a constant alpha adds a bulk-viscous pressure ~ rho alpha c h |div v|.
+#[inline]
+pub fn switch_alpha(
+    alpha: f64,
+    alpha_min: f64,
+    alpha_max: f64,
+    decay: f64,
+    h: f64,
+    c: f64,
+    div_v: f64,
+    dt: f64,
+) -> f64 {
+    let inv_tau = decay * c / h;
+    let s = (-div_v).max(0.0);
+    let a = (alpha + dt * (inv_tau * alpha_min + s * alpha_max)) / (1.0 + dt * (inv_tau + s));
+    a.clamp(alpha_min, alpha_max)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn switch_decays_in_smooth_flow_and_rises_in_compression() {
+        // No compression: alpha relaxes to alpha_min with time constant h / (decay c).
+        let (h, c) = (1e-3, 1500.0);
+        let tau = h / (0.2 * c);
+        let mut a = 1.0;
+        let dt = tau / 1000.0;
+        for _ in 0..1000 {
+            a = switch_alpha(a, 0.05, 1.0, 0.2, h, c, 0.0, dt);
+        }
+        let exact = 0.05 + 0.95 * (-1.0f64).exp();
+        assert!((a - exact).abs() < 1e-3, "{a} against {exact}");
+        // Steady compression: the fixed point alpha = (alpha_min/tau + S alpha_max)/(1/tau + S).
+        let s = 4000.0;
+        let mut a = 0.05;
+        for _ in 0..100_000 {
+            a = switch_alpha(a, 0.05, 1.0, 0.2, h, c, -s, dt);
+        }
+        let fixed = (0.05 / tau + s) / (1.0 / tau + s);
+        assert!((a - fixed).abs() < 1e-9, "{a} against {fixed}");
+        assert!(a < 0.07);
+        // Expansion is not a source; a huge step lands on the fixed point, within bounds.
+        assert_eq!(switch_alpha(0.05, 0.05, 1.0, 0.2, h, c, 1e6, 1.0), 0.05);
+        let big = switch_alpha(0.05, 0.05, 1.0, 0.2, h, c, -1e9, 1.0);
+        assert!(big > 0.99 && big <= 1.0);
+    }
 
     #[test]
     fn viscosity_acts_only_on_approach_and_is_positive() {

@@ -43,12 +43,22 @@ pub fn to_toml(s: &Scenario) -> String {
     line(
         w,
         "viscosity",
-        &format!(
-            "{{ alpha = {}, beta = {}, eta = {} }}",
-            num(v.alpha),
-            num(v.beta),
-            num(v.eta)
-        ),
+        &match v.switch {
+            ViscositySwitch::None => format!(
+                "{{ alpha = {}, beta = {}, eta = {} }}",
+                num(v.alpha),
+                num(v.beta),
+                num(v.eta)
+            ),
+            ViscositySwitch::MorrisMonaghan { alpha_min, decay } => format!(
+                "{{ alpha = {}, beta = {}, eta = {}, switch = \"morris_monaghan\", alpha_min = {}, decay = {} }}",
+                num(v.alpha),
+                num(v.beta),
+                num(v.eta),
+                num(alpha_min),
+                num(decay)
+            ),
+        },
     );
     line(w, "xsph", &num(p.xsph));
     match p.artificial_stress {

@@ -62,9 +62,24 @@ pub enum DensityMethod {
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Viscosity {
+    /// Linear coefficient; with a switch, the largest alpha a particle can reach.
     pub alpha: f64,
+    /// Quadratic coefficient; with a switch it is scaled by alpha_i / alpha.
     pub beta: f64,
     pub eta: f64,
+    /// Per-particle alpha (default none: alpha everywhere).
+    pub switch: ViscositySwitch,
+}
+
+/// Per-particle artificial viscosity coefficients.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ViscositySwitch {
+    /// alpha and beta everywhere.
+    None,
+    /// Morris & Monaghan (1997): d alpha_i/dt = -(alpha_i - alpha_min) / tau_i
+    /// + max(-div v_i, 0) (alpha - alpha_i), tau_i = h_i / (decay c_i). alpha decays to
+    /// alpha_min in smooth flow and rises in compression.
+    MorrisMonaghan { alpha_min: f64, decay: f64 },
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]

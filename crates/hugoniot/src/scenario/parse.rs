@@ -774,7 +774,8 @@ fn read_time(ctx: &mut Ctx, t: &Tab) -> R<TimeConfig> {
 /// `[sph]` (optional): `kernel` (default "cubic_spline"), `h_factor` (h0 / spacing,
 /// default 1.2), `variable_h` (default false), `h_limits` (clamp of h/h0, default
 /// [0.2, 2.0], 0 < lo <= 1 <= hi), `density` ("continuity" default | "summation"),
-/// `viscosity` ({ alpha, beta, eta }, defaults 1, 1, 0.1), `xsph` (in [0, 1], default 0),
+/// `viscosity` ({ alpha, beta, eta }, defaults 1, 1, 0.1; optional `switch =
+/// "morris_monaghan"` with `alpha_min` (default 0.05) and `decay` (default 0.2)), `xsph` (in [0, 1], default 0),
 /// `artificial_stress` (false/absent = off; a table { epsilon = 0.3, n = 4 } or true = on),
 /// `gradient_correction` (default false).
 fn read_sph(ctx: &mut Ctx, t: &Tab) -> R<SphConfig> {
@@ -821,9 +822,10 @@ fn read_sph(ctx: &mut Ctx, t: &Tab) -> R<SphConfig> {
         alpha: 1.0,
         beta: 1.0,
         eta: 0.1,
+        switch: ViscositySwitch::None,
     };
     if let Some(v) = t.sub(ctx, "viscosity")? {
-        v.allow(ctx, &["alpha", "beta", "eta"])?;
+        v.allow(ctx, &["alpha", "beta", "eta", "switch", "alpha_min", "decay"])?;
         for (k, slot) in [
             ("alpha", &mut viscosity.alpha),
             ("beta", &mut viscosity.beta),
@@ -832,6 +834,36 @@ fn read_sph(ctx: &mut Ctx, t: &Tab) -> R<SphConfig> {
             if let Some(x) = v.num(ctx, k)? {
                 v.check(ctx, k, x >= 0.0, format!("must be >= 0, got {x:?}"))?;
                 *slot = x;
+            }
+        }
+        match v.choice(ctx, "switch", &["none", "morris_monaghan"])? {
+            Some("morris_monaghan") => {
+                let alpha_min = v.num(ctx, "alpha_min")?.unwrap_or(0.05);
+                v.check(
+                    ctx,
+                    "alpha_min",
+                    (0.0..=viscosity.alpha).contains(&alpha_min),
+                    format!(
+                        "must be in [0, alpha = {}], got {alpha_min:?}",
+                        viscosity.alpha
+                    ),
+                )?;
+                let decay = v
+                    .positive(ctx, "decay", "tau = h / (decay c), dimensionless")?
+                    .unwrap_or(0.2);
+                viscosity.switch = ViscositySwitch::MorrisMonaghan { alpha_min, decay };
+            }
+            _ => {
+                for k in ["alpha_min", "decay"] {
+                    if v.get(k).is_some() {
+                        v.check(
+                            ctx,
+                            k,
+                            false,
+                            "only used with `switch = \"morris_monaghan\"`".to_string(),
+                        )?;
+                    }
+                }
             }
         }
     }
