@@ -231,6 +231,8 @@ fn fixed_steps<const D: usize>(loaded: &Loaded, steps: u64) -> Result<Raw, Bench
 fn whole_run(loaded: &Loaded, dir: &Path) -> Result<Raw, BenchError> {
     let opts = hugoniot::run::RunOptions {
         output: Some(dir.to_path_buf()),
+        force: true,
+        ..Default::default()
     };
     let s = hugoniot::run::run(loaded, &opts, &mut |_| {}).map_err(|e| match e.exit_code() {
         3 => BenchError::Unstable(e.to_string()),

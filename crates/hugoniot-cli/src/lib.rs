@@ -43,6 +43,16 @@ enum Command {
         /// No progress bar and no summary.
         #[arg(long, short)]
         quiet: bool,
+        /// Continue from the newest valid checkpoint in OUTPUT/checkpoint (the finished
+        /// outputs are bitwise identical to an uninterrupted run's).
+        #[arg(long)]
+        resume: bool,
+        /// Overwrite an output directory that holds another scenario's run.
+        #[arg(long)]
+        force: bool,
+        /// Wall-clock seconds between checkpoints, besides the one at every snapshot.
+        #[arg(long, value_name = "SECONDS", default_value_t = 600.0)]
+        checkpoint_every: f64,
     },
     /// Print a shipped example scenario (without NAME: list them).
     Example { name: Option<String> },
@@ -122,7 +132,24 @@ pub fn run(args: Vec<OsString>) -> i32 {
             output,
             threads,
             quiet,
-        } => cmd_run(&scenario, output, threads, quiet),
+            resume,
+            force,
+            checkpoint_every,
+        } => {
+            if !(checkpoint_every > 0.0) {
+                eprintln!("error: --checkpoint-every must be a positive number of seconds, got {checkpoint_every}");
+                return 2;
+            }
+            let opts = RunOptions {
+                output,
+                resume,
+                force,
+                checkpoint_every: Some(checkpoint_every),
+                interrupt: Some(install_signal_handlers()),
+                stop_after_steps: None,
+            };
+            cmd_run(&scenario, opts, threads, quiet)
+        }
         Command::Example { name } => cmd_example(name.as_deref()),
         Command::Validate { full, case, output } => cmd_validate(full, case.as_deref(), &output),
         Command::Bench {
@@ -415,12 +442,32 @@ fn cmd_rigid_wall(
     0
 }
 
-fn cmd_run(
-    path: &std::path::Path,
-    output: Option<PathBuf>,
-    threads: Option<usize>,
-    quiet: bool,
-) -> i32 {
+/// SIGINT and SIGTERM set the returned flag to the signal's number: the run writes a
+/// checkpoint at the end of the step and exits. A second SIGINT (or SIGTERM) while the
+/// flag is set exits at once, with code 130 (143).
+fn install_signal_handlers() -> std::sync::Arc<std::sync::atomic::AtomicI32> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    use std::sync::atomic::{AtomicBool, AtomicI32, Ordering};
+    use std::sync::Arc;
+    let flag = Arc::new(AtomicI32::new(0));
+    let armed = Arc::new(AtomicBool::new(false));
+    for sig in [SIGINT, SIGTERM] {
+        // Registered first, so it sees `armed` as the earlier signal left it.
+        let _ = signal_hook::flag::register_conditional_shutdown(sig, 128 + sig, armed.clone());
+        let f = flag.clone();
+        let a = armed.clone();
+        // SAFETY: the action only stores to atomics, which is async-signal-safe.
+        let _ = unsafe {
+            signal_hook::low_level::register(sig, move || {
+                f.store(sig, Ordering::SeqCst);
+                a.store(true, Ordering::SeqCst);
+            })
+        };
+    }
+    flag
+}
+
+fn cmd_run(path: &std::path::Path, opts: RunOptions, threads: Option<usize>, quiet: bool) -> i32 {
     let loaded = match hugoniot::scenario::load(path) {
         Ok(l) => l,
         Err(e) => {
@@ -456,7 +503,6 @@ fn cmd_run(
         ProgressStyle::with_template("{bar:30.cyan/blue} {percent:>3}% {msg} ETA {eta}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let opts = RunOptions { output };
     let mut last_draw = 0.0;
     let mut on_progress = |p: &Progress| {
         if !show || (p.wall_seconds - last_draw < 0.1 && p.time < p.end) {

@@ -95,6 +95,9 @@ fn run_case(text: &str, dir: &Path) -> Result<RunSummary> {
     let loaded = hugoniot::scenario::parse(text, None).map_err(|e| anyhow!("{e}"))?;
     let opts = RunOptions {
         output: Some(dir.to_path_buf()),
+        // validate owns its case folders: a rerun with other options replaces them.
+        force: true,
+        ..Default::default()
     };
     run(&loaded, &opts, &mut |_| {}).map_err(|e| anyhow!("{e}"))
 }

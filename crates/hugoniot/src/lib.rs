@@ -12,6 +12,7 @@
 
 pub mod analytic;
 pub mod boundary;
+pub mod checkpoint;
 pub mod diagnostics;
 pub mod eos;
 pub mod geometry;

@@ -55,6 +55,28 @@ impl<const D: usize> Particles<D> {
         self.x.is_empty()
     }
 
+    /// Write or read every field (checkpoints; see `checkpoint`).
+    pub fn transfer(&mut self, c: &mut impl crate::checkpoint::Codec) {
+        c.vec(&mut self.x);
+        c.vec(&mut self.v);
+        c.vec(&mut self.mass);
+        c.vec(&mut self.rho);
+        c.vec(&mut self.e);
+        c.vec(&mut self.h);
+        c.vec(&mut self.h0);
+        c.vec(&mut self.pressure);
+        c.vec(&mut self.sound_speed);
+        c.vec(&mut self.stress_dev);
+        c.vec(&mut self.temperature);
+        c.vec(&mut self.plastic_strain);
+        c.vec(&mut self.plastic_strain_rate);
+        c.vec(&mut self.damage);
+        c.vec(&mut self.material);
+        c.vec(&mut self.body);
+        c.vec(&mut self.x_initial);
+        c.vec(&mut self.av_alpha);
+    }
+
     /// Drop every particle from index `n` on (the ghost range).
     pub fn truncate(&mut self, n: usize) {
         self.x.truncate(n);

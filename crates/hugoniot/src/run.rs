@@ -1,6 +1,7 @@
 //! A whole run: setup, the time loop, diagnostics and every output of SCENARIO.md
 //! "What a run writes". The CLI is a thin layer over `run`.
 
+use crate::checkpoint::{self, Codec, Decoder, Encoder, Refusal};
 use crate::diagnostics::{self, plateau::longest_plateau, sampling};
 use crate::math::to3;
 use crate::neighbors::CellGrid;
@@ -10,6 +11,8 @@ use crate::simulation::{Instability, Simulation};
 use std::collections::BTreeMap;
 use std::fmt;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicI32, Ordering};
+use std::sync::Arc;
 use std::time::Instant;
 
 /// What can stop a run.
@@ -17,40 +20,91 @@ use std::time::Instant;
 pub enum RunError {
     /// The scenario is wrong (exit code 2).
     Scenario(ScenarioError),
+    /// The run was refused before it started: a checkpoint that cannot be resumed from, or
+    /// an output directory of another scenario (exit code 2, bad input).
+    Refused(String),
     /// The state became non-finite or unphysical (exit code 3).
     Unstable {
         step: u64,
         time: f64,
         body: String,
         detail: Instability,
+        /// Where the last good state (the start of the failing step) was written: its
+        /// snapshot and its checkpoint.
+        last_good: Option<(PathBuf, PathBuf)>,
     },
     /// An output could not be written (exit code 4).
     Io(std::io::Error),
+    /// SIGINT or SIGTERM: a checkpoint was written (exit code 128 + signal).
+    Interrupted {
+        signal: i32,
+        checkpoint: PathBuf,
+        output: PathBuf,
+    },
 }
 
 impl fmt::Display for RunError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             RunError::Scenario(e) => write!(f, "{e}"),
-            RunError::Unstable { step, time, body, detail } => write!(
-                f,
-                "the run became unstable at step {step}, t = {time:.6e} s: particle {} of body `{body}` at {:?} m has {} = {:e} ({} neighbours)\n  help: a smaller `time.cfl`, a finer `spacing` or more artificial viscosity usually cures this",
-                detail.particle, detail.position, detail.quantity, detail.value, detail.neighbours
-            ),
+            RunError::Refused(s) => write!(f, "{s}"),
+            RunError::Unstable {
+                step,
+                time,
+                body,
+                detail,
+                last_good,
+            } => {
+                write!(
+                    f,
+                    "the run became unstable at step {step}, t = {time:.6e} s: particle {} of body `{body}` at {:?} m has {} = {:e} ({} neighbours)",
+                    detail.particle, detail.position, detail.quantity, detail.value, detail.neighbours
+                )?;
+                if let Some((snap, ckpt)) = last_good {
+                    write!(
+                        f,
+                        "\n  the last good state (the start of step {step}) is in {} and {}",
+                        snap.display(),
+                        ckpt.display()
+                    )?;
+                }
+                write!(f, "\n  help: a smaller `time.cfl`, a finer `spacing` or more artificial viscosity usually cures this")
+            }
             RunError::Io(e) => write!(f, "output failed: {e}"),
+            RunError::Interrupted {
+                signal,
+                checkpoint,
+                output,
+            } => write!(
+                f,
+                "interrupted by {}: the state is saved in {}\n  resume with: hugoniot run SCENARIO --output {} --resume",
+                signal_name(*signal),
+                checkpoint.display(),
+                output.display()
+            ),
         }
+    }
+}
+
+fn signal_name(signal: i32) -> String {
+    match signal {
+        2 => "SIGINT".into(),
+        15 => "SIGTERM".into(),
+        s => format!("signal {s}"),
     }
 }
 
 impl std::error::Error for RunError {}
 
 impl RunError {
-    /// Process exit code: 2 bad input, 3 unstable run, 4 I/O failure.
+    /// Process exit code: 2 bad input (scenario, refused checkpoint or output directory),
+    /// 3 unstable run, 4 I/O failure, 128 + the signal's number when interrupted.
     pub fn exit_code(&self) -> i32 {
         match self {
-            RunError::Scenario(_) => 2,
+            RunError::Scenario(_) | RunError::Refused(_) => 2,
             RunError::Unstable { .. } => 3,
             RunError::Io(_) => 4,
+            RunError::Interrupted { signal, .. } => 128 + signal,
         }
     }
 }
@@ -72,6 +126,18 @@ impl From<std::io::Error> for RunError {
 pub struct RunOptions {
     /// Overrides `output.directory`.
     pub output: Option<PathBuf>,
+    /// Continue from the newest valid checkpoint in `DIR/checkpoint`.
+    pub resume: bool,
+    /// Overwrite an output directory that holds another scenario's run.
+    pub force: bool,
+    /// Wall-clock seconds between checkpoints (besides the one at every snapshot);
+    /// default 600.
+    pub checkpoint_every: Option<f64>,
+    /// Set to a signal number (SIGINT 2, SIGTERM 15) by a signal handler: the run writes
+    /// a checkpoint at the end of the step and stops with `RunError::Interrupted`.
+    pub interrupt: Option<Arc<AtomicI32>>,
+    /// Stop with the interrupt error after this many steps of this invocation (tests).
+    pub stop_after_steps: Option<u64>,
 }
 
 /// Progress of a run, reported after every step.
@@ -218,11 +284,10 @@ fn sample_probes<const D: usize>(
 }
 
 fn write_snapshot<const D: usize>(
-    dir: &Path,
-    index: usize,
+    path: &Path,
     sim: &Simulation<D>,
     fields: &[Field],
-) -> std::io::Result<String> {
+) -> std::io::Result<()> {
     let p = &sim.particles;
     let n = p.len();
     let points: Vec<[f64; 3]> = p.x.iter().map(to3).collect();
@@ -267,24 +332,168 @@ fn write_snapshot<const D: usize>(
         components: 1,
         data: VtuData::I32(&body),
     });
-    let rel = format!("snapshots/{index:06}.vtu");
-    output::write_vtu(&dir.join(&rel), &points, &vf, sim.time)?;
-    Ok(rel)
+    output::write_vtu(path, &points, &vf, sim.time)
 }
 
-/// Remove the `NNNNNN.vtu` snapshots an earlier run left, so the folder holds only this
-/// run's series (other files are left alone).
-fn remove_stale_snapshots(dir: &Path) -> std::io::Result<()> {
+/// The run's bookkeeping beyond the simulation state (checkpointed with it).
+#[derive(Debug, Default)]
+struct Counters {
+    output_index: u64,
+    next_output: f64,
+    next_history: f64,
+    /// (max pressure, its time, min pressure, its time).
+    extremes: [f64; 4],
+    energy_error: f64,
+    /// Time of each snapshot written; snapshot k is `snapshots/{k:06}.vtu`.
+    snapshot_times: Vec<f64>,
+    profile_rows: Vec<Vec<Vec<f64>>>,
+    probe_series: Vec<Vec<f64>>,
+}
+
+impl Counters {
+    fn transfer(&mut self, c: &mut impl Codec) {
+        c.val(&mut self.output_index);
+        c.val(&mut self.next_output);
+        c.val(&mut self.next_history);
+        c.val(&mut self.extremes);
+        c.val(&mut self.energy_error);
+        c.vec(&mut self.snapshot_times);
+        let mut n = self.profile_rows.len();
+        c.len(&mut n);
+        self.profile_rows.resize_with(n, Vec::new);
+        for rows in &mut self.profile_rows {
+            c.nested(rows);
+        }
+        c.nested(&mut self.probe_series);
+    }
+
+    fn snapshots(&self) -> Vec<(f64, String)> {
+        self.snapshot_times
+            .iter()
+            .enumerate()
+            .map(|(k, &t)| (t, snapshot_name(k)))
+            .collect()
+    }
+}
+
+fn snapshot_name(index: usize) -> String {
+    format!("snapshots/{index:06}.vtu")
+}
+
+/// The payload of a checkpoint: the simulation, then the run's counters, then the walls'
+/// accumulators.
+fn encode_state<const D: usize>(
+    enc: &mut Encoder,
+    sim: &mut Simulation<D>,
+    ctr: &mut Counters,
+    walls: &mut crate::wall_record::WallRecorder,
+) {
+    enc.buf.clear();
+    sim.transfer(enc);
+    ctr.transfer(enc);
+    walls.transfer(enc);
+}
+
+fn header_of<const D: usize>(sim: &Simulation<D>, hash: [u8; 32]) -> checkpoint::Header {
+    checkpoint::Header {
+        format_version: checkpoint::FORMAT_VERSION,
+        program_version: env!("CARGO_PKG_VERSION").into(),
+        dimension: D as u32,
+        scenario_hash: hash,
+        step: sim.steps,
+        time: sim.time,
+    }
+}
+
+/// Remove the `NNNNNN.vtu` snapshots from index `keep` on (all of them with 0), so the
+/// folder holds only this run's series (other files are left alone).
+fn remove_snapshots_from(dir: &Path, keep: usize) -> std::io::Result<()> {
     for entry in std::fs::read_dir(dir)? {
         let path = entry?.path();
         let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
         if let Some(stem) = name.strip_suffix(".vtu") {
             if stem.len() == 6 && stem.bytes().all(|b| b.is_ascii_digit()) {
-                std::fs::remove_file(&path)?;
+                let k: usize = stem.parse().unwrap_or(0);
+                if k >= keep {
+                    std::fs::remove_file(&path)?;
+                }
             }
         }
     }
     Ok(())
+}
+
+/// Restore the newest valid checkpoint of `dir` into `sim`, `ctr` and `walls`. A corrupt
+/// newest one falls back to the one before (with a warning on stderr); another version or
+/// another scenario is refused.
+fn restore<const D: usize>(
+    dir: &Path,
+    hash: &[u8; 32],
+    sim: &mut Simulation<D>,
+    ctr: &mut Counters,
+    walls: &mut crate::wall_record::WallRecorder,
+) -> Result<(PathBuf, f64), RunError> {
+    let list = checkpoint::list(dir)?;
+    if list.is_empty() {
+        return Err(RunError::Refused(format!(
+            "cannot resume: {} holds no checkpoint; run without --resume to start from t = 0",
+            checkpoint::folder(dir).display()
+        )));
+    }
+    let mut corrupt = Vec::new();
+    for path in &list {
+        let bytes = std::fs::read(path).map_err(|e| crate::output::with_path(path, e))?;
+        match checkpoint::decode_file(&bytes, D as u32, hash) {
+            Ok((header, payload)) => {
+                if !corrupt.is_empty() {
+                    eprintln!(
+                        "warning: resuming from the checkpoint before, {} (step {}, t = {:.6e} s)",
+                        path.display(),
+                        header.step,
+                        header.time
+                    );
+                }
+                let n = sim.len();
+                let mut dec = Decoder::new(payload);
+                sim.transfer(&mut dec);
+                ctr.transfer(&mut dec);
+                walls.transfer(&mut dec);
+                let problem = match (&dec.error, dec.remaining()) {
+                    (Some(e), _) => Some(e.clone()),
+                    (None, r) if r > 0 => Some(format!("{r} bytes are left over")),
+                    _ if sim.len() != n || sim.rates.acc.len() != n => Some(format!(
+                        "it holds {} particles, the scenario makes {n}",
+                        sim.len()
+                    )),
+                    _ => None,
+                };
+                if let Some(p) = problem {
+                    return Err(RunError::Refused(format!(
+                        "cannot resume from {}: its checksum is right but its contents do not fit this program ({p})",
+                        path.display()
+                    )));
+                }
+                return Ok((path.clone(), header.time));
+            }
+            Err(Refusal::Corrupt(why)) => {
+                eprintln!(
+                    "warning: checkpoint {} is corrupt ({why}); trying the one before",
+                    path.display()
+                );
+                corrupt.push(format!("{}: {why}", path.display()));
+            }
+            Err(other) => {
+                return Err(RunError::Refused(format!(
+                    "cannot resume from {}: it is a checkpoint {other}",
+                    path.display()
+                )))
+            }
+        }
+    }
+    Err(RunError::Refused(format!(
+        "cannot resume: every checkpoint is corrupt ({})",
+        corrupt.join("; ")
+    )))
 }
 
 fn run_dim<const D: usize>(
@@ -303,18 +512,34 @@ fn run_dim<const D: usize>(
     let io_ctx = |e: std::io::Error, what: &Path| {
         std::io::Error::new(e.kind(), format!("{}: {e}", what.display()))
     };
+    let echo = crate::scenario::to_toml(sc);
+    let hash = checkpoint::scenario_hash(sc);
+    let echo_path = dir.join("scenario.toml");
+    if !opts.resume && !opts.force {
+        if let Ok(old) = std::fs::read_to_string(&echo_path) {
+            if old != echo {
+                return Err(RunError::Refused(format!(
+                    "{} holds the outputs of another scenario (its scenario.toml differs from this one's); \
+                     pass --force to overwrite them, --resume to continue that run, or choose another --output",
+                    dir.display()
+                )));
+            }
+        }
+    }
     std::fs::create_dir_all(dir.join("snapshots")).map_err(|e| io_ctx(e, &dir))?;
-    remove_stale_snapshots(&dir.join("snapshots"))
-        .map_err(|e| io_ctx(e, &dir.join("snapshots")))?;
     if !sc.profiles.is_empty() {
         std::fs::create_dir_all(dir.join("profiles")).map_err(|e| io_ctx(e, &dir))?;
     }
-    output::write_atomic(
-        &dir.join("scenario.toml"),
-        crate::scenario::to_toml(sc).as_bytes(),
-    )?;
+    if !opts.resume {
+        remove_snapshots_from(&dir.join("snapshots"), 0)
+            .map_err(|e| io_ctx(e, &dir.join("snapshots")))?;
+        // A fresh run's checkpoints must not mix with an earlier run's.
+        for old in checkpoint::list(&dir)? {
+            std::fs::remove_file(&old).map_err(|e| io_ctx(e, &old))?;
+        }
+        output::write_atomic(&echo_path, echo.as_bytes())?;
+    }
 
-    let mut walls_rec = crate::wall_record::WallRecorder::new(&dir, &sim)?;
     let any_point_probe = probes.iter().any(|p| p.follow == Follow::Point);
     let mut history_header: Vec<String> = [
         "time",
@@ -334,53 +559,83 @@ fn run_dim<const D: usize>(
     for k in ["x", "y", "z"].iter().take(D) {
         history_header.push(format!("momentum_{k}"));
     }
-    let mut history = CsvWriter::create(&dir.join("history.csv"), &history_header)?;
     let mut probe_header = vec!["time".to_string()];
     for (pr, spec) in probes.iter().zip(&sc.probes) {
         for &f in &pr.fields {
             probe_header.extend(sampling::column_names(&format!("{}.", spec.name), f, D));
         }
     }
-    let mut probe_csv = if probes.is_empty() {
-        None
-    } else {
-        Some(CsvWriter::create(&dir.join("probes.csv"), &probe_header)?)
-    };
-    let mut probe_series: Vec<Vec<f64>> = vec![Vec::new(); probe_header.len()];
 
+    // The reference energies are those of t = 0, also for a resumed run.
     let e0 = sim.energies();
     let total0 = e0.total();
     let ke0 = if e0.kinetic > 0.0 { e0.kinetic } else { 1.0 };
-    let mut extremes = (f64::NEG_INFINITY, 0.0, f64::INFINITY, 0.0);
-    let mut snapshots: Vec<(f64, String)> = Vec::new();
-    let mut profile_rows: Vec<Vec<Vec<f64>>> = vec![Vec::new(); sc.profiles.len()];
-    // The stage clocks count the time loop only, as `wall_seconds` does.
-    sim.stage_times = crate::timing::StageTimes::default();
-    let start = Instant::now();
-
+    let dt0 = sim.dt_stable;
     let end = sc.time.end;
     let out_every = sc.time.output_every;
-    let mut output_index: u64 = 1;
-    let mut next_output = out_every;
-    let mut next_history = 0.0;
-    let mut energy_error = 0.0;
+    let mut ctr = Counters {
+        output_index: 1,
+        next_output: out_every,
+        next_history: sc.time.history_every.unwrap_or(0.0),
+        extremes: [f64::NEG_INFINITY, 0.0, f64::INFINITY, 0.0],
+        energy_error: 0.0,
+        snapshot_times: Vec::new(),
+        profile_rows: vec![Vec::new(); sc.profiles.len()],
+        probe_series: vec![Vec::new(); probe_header.len()],
+    };
+
+    let mut walls_rec = crate::wall_record::WallRecorder::open(&dir, &sim, opts.resume)?;
+    let (mut history, mut probe_csv, resumed_from) = if opts.resume {
+        let (from, t) = restore(&dir, &hash, &mut sim, &mut ctr, &mut walls_rec)?;
+        walls_rec.truncate_after(t)?;
+        let mut history = CsvWriter::append(&dir.join("history.csv"), &history_header)?;
+        history.truncate_after(t)?;
+        let probe_csv = if probes.is_empty() {
+            None
+        } else {
+            let mut c = CsvWriter::append(&dir.join("probes.csv"), &probe_header)?;
+            c.truncate_after(t)?;
+            Some(c)
+        };
+        remove_snapshots_from(&dir.join("snapshots"), ctr.snapshot_times.len())
+            .map_err(|e| io_ctx(e, &dir.join("snapshots")))?;
+        (history, probe_csv, Some(from))
+    } else {
+        (
+            CsvWriter::create(&dir.join("history.csv"), &history_header)?,
+            if probes.is_empty() {
+                None
+            } else {
+                Some(CsvWriter::create(&dir.join("probes.csv"), &probe_header)?)
+            },
+            None,
+        )
+    };
+    if let Some(from) = &resumed_from {
+        eprintln!(
+            "resuming from {} at step {}, t = {:.6e} s",
+            from.display(),
+            sim.steps,
+            sim.time
+        );
+    }
 
     // Records a history row (and probe row) at the current state.
-    let mut record = |sim: &Simulation<D>,
-                      dt: f64,
-                      history: &mut CsvWriter,
-                      probe_csv: &mut Option<CsvWriter>,
-                      series: &mut Vec<Vec<f64>>|
+    let record = |sim: &Simulation<D>,
+                  dt: f64,
+                  ctr: &mut Counters,
+                  history: &mut CsvWriter,
+                  probe_csv: &mut Option<CsvWriter>|
      -> std::io::Result<f64> {
         let en = sim.energies();
         let (pmax, _, pmin, _) = diagnostics::pressure_extremes(&sim.particles);
-        if pmax > extremes.0 {
-            extremes.0 = pmax;
-            extremes.1 = sim.time;
+        if pmax > ctr.extremes[0] {
+            ctr.extremes[0] = pmax;
+            ctr.extremes[1] = sim.time;
         }
-        if pmin < extremes.2 {
-            extremes.2 = pmin;
-            extremes.3 = sim.time;
+        if pmin < ctr.extremes[2] {
+            ctr.extremes[2] = pmin;
+            ctr.extremes[3] = sim.time;
         }
         let err = (en.total() - total0) / ke0;
         let mut row = vec![
@@ -406,20 +661,22 @@ fn run_dim<const D: usize>(
             let mut prow = vec![sim.time];
             sample_probes(sim, &probes, grid.as_ref(), &mut prow);
             csv.row(&prow)?;
-            for (s, v) in series.iter_mut().zip(prow) {
+            for (s, v) in ctr.probe_series.iter_mut().zip(prow) {
                 s.push(v);
             }
         }
         Ok(err)
     };
 
-    let snapshot_and_profiles = |sim: &Simulation<D>,
-                                 snapshots: &mut Vec<(f64, String)>,
-                                 profile_rows: &mut Vec<Vec<Vec<f64>>>|
-     -> std::io::Result<()> {
-        let rel = write_snapshot(&dir, snapshots.len(), sim, &sc.output.snapshot_fields)?;
-        snapshots.push((sim.time, rel));
-        output::write_pvd(&dir.join("snapshots.pvd"), snapshots)?;
+    let snapshot_and_profiles = |sim: &Simulation<D>, ctr: &mut Counters| -> std::io::Result<()> {
+        let index = ctr.snapshot_times.len();
+        write_snapshot(
+            &dir.join(snapshot_name(index)),
+            sim,
+            &sc.output.snapshot_fields,
+        )?;
+        ctr.snapshot_times.push(sim.time);
+        output::write_pvd(&dir.join("snapshots.pvd"), &ctr.snapshots())?;
         if sc.profiles.is_empty() {
             return Ok(());
         }
@@ -444,7 +701,7 @@ fn run_dim<const D: usize>(
                     &prof.fields,
                     &mut row,
                 );
-                profile_rows[k].push(row);
+                ctr.profile_rows[k].push(row);
             }
             let mut header = vec!["time".to_string(), "s".to_string()];
             header.extend(["x", "y", "z"].iter().take(D).map(|s| s.to_string()));
@@ -454,27 +711,60 @@ fn run_dim<const D: usize>(
             output::write_csv_atomic(
                 &dir.join(format!("profiles/{}.csv", prof.name)),
                 &header,
-                profile_rows[k].iter().cloned(),
+                ctr.profile_rows[k].iter().cloned(),
             )?;
         }
         Ok(())
     };
 
+    // A checkpoint of the current state: the per-step files are synced first, so what
+    // the checkpoint says was written is on the disk.
+    let mut enc = Encoder::default();
+    let mut save = |sim: &mut Simulation<D>,
+                    ctr: &mut Counters,
+                    walls_rec: &mut crate::wall_record::WallRecorder,
+                    history: &mut CsvWriter,
+                    probe_csv: &mut Option<CsvWriter>|
+     -> std::io::Result<PathBuf> {
+        history.sync()?;
+        if let Some(c) = probe_csv.as_mut() {
+            c.sync()?;
+        }
+        walls_rec.sync()?;
+        encode_state(&mut enc, sim, ctr, walls_rec);
+        checkpoint::write(&dir, &header_of(sim, hash), &enc.buf)
+    };
+
+    // The stage clocks count the time loop only, as `wall_seconds` does.
+    sim.stage_times = crate::timing::StageTimes::default();
+    let start = Instant::now();
     let mut out_clock = crate::timing::Lap::start();
-    record(&sim, 0.0, &mut history, &mut probe_csv, &mut probe_series)?;
-    if let Some(h) = sc.time.history_every {
-        next_history = h;
+    if resumed_from.is_none() {
+        record(&sim, 0.0, &mut ctr, &mut history, &mut probe_csv)?;
+        snapshot_and_profiles(&sim, &mut ctr)?;
+        walls_rec.step(&sim)?;
+        walls_rec.snapshot(&sim)?;
+        save(
+            &mut sim,
+            &mut ctr,
+            &mut walls_rec,
+            &mut history,
+            &mut probe_csv,
+        )?;
     }
-    snapshot_and_profiles(&sim, &mut snapshots, &mut profile_rows)?;
-    walls_rec.step(&sim)?;
-    walls_rec.snapshot(&sim)?;
     sim.stage_times.output += out_clock.lap();
 
+    let checkpoint_every = opts.checkpoint_every.unwrap_or(600.0);
+    let mut last_checkpoint = Instant::now();
+    // The state at the start of the current step, kept so that an instability can write
+    // the last good state (one copy of the state; the buffer is reused).
+    let mut good = Encoder::default();
+    let mut steps_here = 0u64;
     let tiny = 1e-12 * end;
     while sim.time < end - tiny {
         let mut dt = sim.dt_stable;
         // Land exactly on snapshot times and on the end time.
-        let target = next_output.min(end);
+        let target = ctr.next_output.min(end);
         let mut lands = false;
         if sim.time + dt > target - tiny {
             dt = target - sim.time;
@@ -483,31 +773,68 @@ fn run_dim<const D: usize>(
             // Split the remainder into two equal steps rather than a tiny last one.
             dt = 0.5 * (target - sim.time);
         }
-        if let Err(detail) = sim.advance(dt) {
+        good.buf.clear();
+        sim.transfer(&mut good);
+        let mut failure = sim.advance(dt).err();
+        if failure.is_none() && sim.dt_stable < 1e-6 * dt0 {
+            // The time step collapsed: name the particle that sets it.
+            let (_, i) = sim.limiting_particle();
+            failure = Some(sim.instability_at(
+                i,
+                "time step (below 1e-6 of the initial step)",
+                sim.dt_stable,
+            ));
+        }
+        if let Some(detail) = failure {
             let body = sc.bodies[detail.body].name.clone();
-            // Keep the evidence: a last snapshot of the state that went wrong.
-            let _ = snapshot_and_profiles(&sim, &mut snapshots, &mut profile_rows);
+            let step = sim.steps;
+            let time = sim.time;
             history.flush()?;
+            // Keep the evidence: the last good state as a snapshot and a checkpoint, in
+            // `unstable/` (not in the series, and not a checkpoint --resume would pick).
+            let mut dec = Decoder::new(&good.buf);
+            sim.transfer(&mut dec);
+            let last_good = if dec.error.is_none() {
+                let folder = dir.join("unstable");
+                std::fs::create_dir_all(&folder).map_err(|e| io_ctx(e, &folder))?;
+                let snap = folder.join("last_good.vtu");
+                write_snapshot(&snap, &sim, &sc.output.snapshot_fields)?;
+                let mut payload = Encoder {
+                    buf: std::mem::take(&mut good.buf),
+                };
+                ctr.transfer(&mut payload);
+                walls_rec.transfer(&mut payload);
+                let ckpt = folder.join("last_good.ckpt");
+                output::write_atomic(
+                    &ckpt,
+                    &checkpoint::encode_file(&header_of(&sim, hash), &payload.buf),
+                )?;
+                Some((snap, ckpt))
+            } else {
+                None
+            };
             return Err(RunError::Unstable {
-                step: sim.steps,
-                time: sim.time,
+                step,
+                time,
                 body,
                 detail,
+                last_good,
             });
         }
+        steps_here += 1;
         if lands {
             // Snapshot times are exact multiples of output_every, without round-off.
             sim.time = target;
         }
         out_clock.lap();
         walls_rec.step(&sim)?;
-        let at_output = sim.time >= next_output - tiny || sim.time >= end - tiny;
+        let at_output = sim.time >= ctr.next_output - tiny || sim.time >= end - tiny;
         let due_history = match sc.time.history_every {
             None => true,
             Some(h) => {
-                if sim.time >= next_history - tiny {
-                    while next_history <= sim.time + tiny {
-                        next_history += h;
+                if sim.time >= ctr.next_history - tiny {
+                    while ctr.next_history <= sim.time + tiny {
+                        ctr.next_history += h;
                     }
                     true
                 } else {
@@ -516,18 +843,36 @@ fn run_dim<const D: usize>(
             }
         };
         if due_history || at_output {
-            energy_error = record(&sim, dt, &mut history, &mut probe_csv, &mut probe_series)?;
+            ctr.energy_error = record(&sim, dt, &mut ctr, &mut history, &mut probe_csv)?;
         }
         if at_output {
-            snapshot_and_profiles(&sim, &mut snapshots, &mut profile_rows)?;
+            snapshot_and_profiles(&sim, &mut ctr)?;
             walls_rec.snapshot(&sim)?;
-            history.flush()?;
-            if let Some(c) = probe_csv.as_mut() {
-                c.flush()?;
+            while ctr.next_output <= sim.time + tiny {
+                ctr.output_index += 1;
+                ctr.next_output = ctr.output_index as f64 * out_every;
             }
-            while next_output <= sim.time + tiny {
-                output_index += 1;
-                next_output = output_index as f64 * out_every;
+        }
+        let signal = opts
+            .interrupt
+            .as_ref()
+            .map_or(0, |s| s.load(Ordering::SeqCst));
+        let stop = signal != 0 || opts.stop_after_steps == Some(steps_here);
+        if at_output || stop || last_checkpoint.elapsed().as_secs_f64() >= checkpoint_every {
+            let path = save(
+                &mut sim,
+                &mut ctr,
+                &mut walls_rec,
+                &mut history,
+                &mut probe_csv,
+            )?;
+            last_checkpoint = Instant::now();
+            if stop && sim.time < end - tiny {
+                return Err(RunError::Interrupted {
+                    signal: if signal != 0 { signal } else { 15 },
+                    checkpoint: path,
+                    output: dir.clone(),
+                });
             }
         }
         sim.stage_times.output += out_clock.lap();
@@ -556,9 +901,9 @@ fn run_dim<const D: usize>(
     let mean_nb = sim.mean_neighbours();
     let mut metrics = BTreeMap::new();
     // Plateaus of every probe column (pressure, velocity components, ...).
-    let times = &probe_series[0];
+    let times = &ctr.probe_series[0];
     for (c, name) in probe_header.iter().enumerate().skip(1) {
-        if let Some(pl) = longest_plateau(times, &probe_series[c], 0.005, 5) {
+        if let Some(pl) = longest_plateau(times, &ctr.probe_series[c], 0.005, 5) {
             metrics.insert(format!("probe.{name}.plateau"), pl.value);
             metrics.insert(format!("probe.{name}.plateau_start"), pl.start);
             metrics.insert(format!("probe.{name}.plateau_end"), pl.end);
@@ -575,10 +920,10 @@ fn run_dim<const D: usize>(
                 let is_vx =
                     matches!(f, Field::Velocity if k == 0) || f == Field::VelocityComponent(0);
                 if is_vx {
-                    let main = longest_plateau(times, &probe_series[col + k], 0.005, 5);
+                    let main = longest_plateau(times, &ctr.probe_series[col + k], 0.005, 5);
                     let first = diagnostics::plateau::first_plateau(
                         times,
-                        &probe_series[col + k],
+                        &ctr.probe_series[col + k],
                         0.01,
                         30,
                     );
@@ -622,11 +967,11 @@ fn run_dim<const D: usize>(
         particle_steps_per_second: pss,
         mean_neighbours: mean_nb,
         pair_interactions_per_second: pss * mean_nb,
-        energy_error,
-        max_pressure: extremes.0,
-        max_pressure_time: extremes.1,
-        min_pressure: extremes.2,
-        min_pressure_time: extremes.3,
+        energy_error: ctr.energy_error,
+        max_pressure: ctr.extremes[0],
+        max_pressure_time: ctr.extremes[1],
+        min_pressure: ctr.extremes[2],
+        min_pressure_time: ctr.extremes[3],
         metrics,
         wall_radial,
         stage_seconds: sim.stage_times,

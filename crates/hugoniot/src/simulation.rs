@@ -148,6 +148,35 @@ impl<const D: usize> Simulation<D> {
         self.particles.len()
     }
 
+    /// Write or read the whole evolving state (checkpoints). What is not listed is either
+    /// fixed by the scenario (materials, walls, parameters) or rebuilt at every evaluation
+    /// (ghosts, neighbour lists, the saved strength and half-step values).
+    pub fn transfer(&mut self, c: &mut impl crate::checkpoint::Codec) {
+        c.val(&mut self.time);
+        c.val(&mut self.steps);
+        c.val(&mut self.dt_stable);
+        self.particles.transfer(c);
+        self.rates.transfer(c);
+        c.vec(&mut self.density_scale);
+        c.val(&mut self.sound_speed_floor_hits);
+        let mut n = self.wall_samples.len();
+        c.len(&mut n);
+        self.wall_samples.resize_with(n, WallSample::default);
+        for s in &mut self.wall_samples {
+            c.vec(&mut s.force);
+            c.val(&mut s.force_normal);
+            c.val(&mut s.force_normal_full);
+            c.vec(&mut s.cells);
+            c.usize(&mut s.contacts);
+        }
+        c.nested(&mut self.wall_impulse);
+        c.val(&mut self.contact_work);
+        c.vec(&mut self.contact_acc);
+        c.vec(&mut self.contact_acc_prev);
+        c.vec(&mut self.contact_stiffness);
+        c.vec(&mut self.contact_speed);
+    }
+
     pub fn is_empty(&self) -> bool {
         self.particles.is_empty()
     }
@@ -562,15 +591,54 @@ impl<const D: usize> Simulation<D> {
             });
     }
 
-    /// The first particle (lowest index) whose state is not finite or not physical.
+    /// The particle whose CFL condition sets the stable step, and that step (s).
+    pub fn limiting_particle(&self) -> (f64, usize) {
+        integrate::stable_dt(
+            &self.particles,
+            &self.rates,
+            self.cfl,
+            self.params.viscosity.beta,
+        )
+    }
+
+    /// The diagnosis of particle `i`: `quantity` went wrong with `value`.
+    pub fn instability_at(&self, i: usize, quantity: &'static str, value: f64) -> Instability {
+        let p = &self.particles;
+        let i = i.min(p.len().saturating_sub(1));
+        Instability {
+            particle: i,
+            body: p.body.get(i).map_or(0, |&b| b as usize),
+            quantity,
+            value,
+            position: p.x.get(i).map_or(Vec::new(), |x| x.to_vec()),
+            neighbours: if i + 1 < self.neighbors.offsets.len() {
+                self.neighbors.of(i).len()
+            } else {
+                0
+            },
+        }
+    }
+
+    /// The first particle (lowest index) whose state is not finite or not physical: a
+    /// density that is not finite or not positive, a non-finite internal energy, pressure,
+    /// stress, position or velocity, or a smoothing length outside its limits.
     pub fn check_state(&self) -> Result<(), Instability> {
         let p = &self.particles;
+        let [lo, hi] = self.h_limits;
+        let h_ok = |i: usize| {
+            let r = p.h[i] / p.h0[i];
+            p.h[i].is_finite()
+                && p.h[i] > 0.0
+                && (!self.variable_h || (r >= lo * (1.0 - 1e-12) && r <= hi * (1.0 + 1e-12)))
+        };
         let bad = (0..p.len()).into_par_iter().find_first(|&i| {
             let density_ok = p.rho[i] > 0.0 && p.rho[i].is_finite();
             !density_ok
                 || !p.e[i].is_finite()
                 || !p.pressure[i].is_finite()
+                || p.stress_dev[i].iter().any(|v| !v.is_finite())
                 || p.x[i].iter().chain(p.v[i].iter()).any(|v| !v.is_finite())
+                || !h_ok(i)
         });
         if let Some(i) = bad {
             let (quantity, value) = if !p.rho[i].is_finite() {
@@ -581,19 +649,16 @@ impl<const D: usize> Simulation<D> {
                 ("internal_energy", p.e[i])
             } else if !p.pressure[i].is_finite() {
                 ("pressure", p.pressure[i])
+            } else if let Some(v) = p.stress_dev[i].iter().find(|v| !v.is_finite()) {
+                ("deviatoric stress", *v)
             } else if p.x[i].iter().any(|v| !v.is_finite()) {
                 ("position", f64::NAN)
-            } else {
+            } else if p.v[i].iter().any(|v| !v.is_finite()) {
                 ("velocity", f64::NAN)
+            } else {
+                ("smoothing length (outside h_limits times h0)", p.h[i])
             };
-            return Err(Instability {
-                particle: i,
-                body: p.body[i] as usize,
-                quantity,
-                value,
-                position: p.x[i].to_vec(),
-                neighbours: self.neighbors.of(i).len(),
-            });
+            return Err(self.instability_at(i, quantity, value));
         }
         Ok(())
     }

@@ -66,6 +66,17 @@ pub struct WallRecorder {
 impl WallRecorder {
     /// Open `walls/*.csv` under `dir` (nothing when the scenario has no walls).
     pub fn new<const D: usize>(dir: &Path, sim: &Simulation<D>) -> std::io::Result<Self> {
+        Self::open(dir, sim, false)
+    }
+
+    /// As `new`, or for a resumed run (`append`) continuing the per-step files. `sim` must
+    /// be the run's state at t = 0 (it sizes the projectile); `transfer` then restores the
+    /// accumulators and `truncate_after` drops the rows written after the checkpoint.
+    pub fn open<const D: usize>(
+        dir: &Path,
+        sim: &Simulation<D>,
+        append: bool,
+    ) -> std::io::Result<Self> {
         let mut walls = Vec::new();
         if !sim.walls.is_empty() {
             std::fs::create_dir_all(dir.join("walls"))?;
@@ -82,7 +93,12 @@ impl WallRecorder {
             .iter()
             .map(|s| s.to_string())
             .collect();
-            let csv = CsvWriter::create(&dir.join(format!("walls/{}.csv", wall.name)), &header)?;
+            let path = dir.join(format!("walls/{}.csv", wall.name));
+            let csv = if append {
+                CsvWriter::append(&path, &header)?
+            } else {
+                CsvWriter::create(&path, &header)?
+            };
             let projectile = projectile(sim, wall);
             let window = projectile
                 .as_ref()
@@ -106,6 +122,39 @@ impl WallRecorder {
             walls,
             dir: dir.to_path_buf(),
         })
+    }
+
+    /// Write or read the accumulators (checkpoints).
+    pub fn transfer(&mut self, c: &mut impl crate::checkpoint::Codec) {
+        for rec in &mut self.walls {
+            c.nested(&mut rec.map_rows);
+            c.vec(&mut rec.t);
+            c.vec(&mut rec.centre);
+            c.vec(&mut rec.window_sum);
+            c.val(&mut rec.window_time);
+            let mut has = rec.last.is_some() as u8;
+            c.val(&mut has);
+            let (mut t, mut cells) = rec.last.take().unwrap_or((0.0, Vec::new()));
+            c.val(&mut t);
+            c.vec(&mut cells);
+            rec.last = (has != 0).then_some((t, cells));
+        }
+    }
+
+    /// Drop the per-step rows after `time` (a resumed run writes them again).
+    pub fn truncate_after(&mut self, time: f64) -> std::io::Result<()> {
+        for rec in &mut self.walls {
+            rec.csv.truncate_after(time)?;
+        }
+        Ok(())
+    }
+
+    /// Force the per-step rows onto the disk (before a checkpoint).
+    pub fn sync(&mut self) -> std::io::Result<()> {
+        for rec in &mut self.walls {
+            rec.csv.sync()?;
+        }
+        Ok(())
     }
 
     /// One row per wall at the simulation's current time.

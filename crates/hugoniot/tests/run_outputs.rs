@@ -15,6 +15,7 @@ fn v1_run_reports_probe_plateaus_and_point_probes_agree() {
     let loaded = load(&text);
     let opts = RunOptions {
         output: Some(dir.path().to_path_buf()),
+        ..Default::default()
     };
     let s = run(&loaded, &opts, &mut |_| {}).unwrap();
     let m = &s.metrics;

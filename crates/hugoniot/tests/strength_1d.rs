@@ -97,6 +97,7 @@ fn v4_free_surface_gives_the_hel_and_the_release_plateau() {
     let dir = tempfile::tempdir().unwrap();
     let opts = hugoniot::run::RunOptions {
         output: Some(dir.path().to_path_buf()),
+        ..Default::default()
     };
     let s = hugoniot::run::run(&loaded, &opts, &mut |_| {}).unwrap();
     let wsa = ElasticPlastic::from_material(&lookup("wsa").unwrap()).unwrap();
@@ -146,6 +147,7 @@ fn rate_sensitivity_traces_approach_the_elastic_perfectly_plastic_one() {
         let dir = tempfile::tempdir().unwrap();
         let opts = hugoniot::run::RunOptions {
             output: Some(dir.path().to_path_buf()),
+            ..Default::default()
         };
         hugoniot::run::run(&loaded, &opts, &mut |_| {}).unwrap();
         let csv = std::fs::read_to_string(dir.path().join("probes.csv")).unwrap();

@@ -46,6 +46,7 @@ fn snapshots_load_in_vtk_with_the_values_the_run_wrote() {
     let dir = tempfile::tempdir().unwrap();
     let opts = hugoniot::run::RunOptions {
         output: Some(dir.path().to_path_buf()),
+        ..Default::default()
     };
     let summary = hugoniot::run::run(&loaded, &opts, &mut |_| {}).unwrap();
     let snapshot = dir.path().join("snapshots/000001.vtu");

@@ -46,6 +46,7 @@ fn run_in(text: &str, dir: &std::path::Path) -> RunSummary {
     let loaded = load(text);
     let opts = RunOptions {
         output: Some(dir.to_path_buf()),
+        ..Default::default()
     };
     run(&loaded, &opts, &mut |_| {}).unwrap()
 }

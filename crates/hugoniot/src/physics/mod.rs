@@ -62,6 +62,23 @@ pub struct Rates<const D: usize> {
 }
 
 impl<const D: usize> Rates<D> {
+    /// Write or read every field (checkpoints: the next step's first half-kick uses the
+    /// rates of the last evaluation, at the predicted state, which cannot be recomputed
+    /// from the final state).
+    pub fn transfer(&mut self, c: &mut impl crate::checkpoint::Codec) {
+        c.vec(&mut self.correction);
+        c.vec(&mut self.drho);
+        c.vec(&mut self.rho_sum);
+        c.vec(&mut self.grad_v);
+        c.vec(&mut self.xsph_dv);
+        c.vec(&mut self.acc);
+        c.vec(&mut self.de);
+        c.vec(&mut self.max_mu);
+        c.vec(&mut self.art_stress);
+        c.usize(&mut self.wall_ghost_start);
+        c.vec(&mut self.acc_wall);
+    }
+
     pub fn new(n: usize) -> Self {
         Rates {
             correction: vec![crate::math::identity(); n],

@@ -825,7 +825,10 @@ fn read_sph(ctx: &mut Ctx, t: &Tab) -> R<SphConfig> {
         switch: ViscositySwitch::None,
     };
     if let Some(v) = t.sub(ctx, "viscosity")? {
-        v.allow(ctx, &["alpha", "beta", "eta", "switch", "alpha_min", "decay"])?;
+        v.allow(
+            ctx,
+            &["alpha", "beta", "eta", "switch", "alpha_min", "decay"],
+        )?;
         for (k, slot) in [
             ("alpha", &mut viscosity.alpha),
             ("beta", &mut viscosity.beta),
