@@ -547,7 +547,16 @@ fn cmd_run(path: &std::path::Path, opts: RunOptions, threads: Option<usize>, qui
             0
         }
         Err(e) => {
-            eprintln!("error: {e}");
+            let msg = e.to_string();
+            if matches!(e, hugoniot::run::RunError::Interrupted { .. }) {
+                // Name the scenario the user ran in the resume command.
+                eprintln!(
+                    "{}",
+                    msg.replace("hugoniot run SCENARIO", &format!("hugoniot run {}", path.display()))
+                );
+            } else {
+                eprintln!("error: {msg}");
+            }
             e.exit_code()
         }
     }
