@@ -150,13 +150,48 @@ pub fn check_supported(loaded: &Loaded) -> Result<(), ScenarioError> {
 
 struct Ctx<'s> {
     text: &'s str,
+    /// Byte offset of the start of each line, and (for non-ASCII text; empty for ASCII)
+    /// the number of characters before every `MARK`-th byte, so that [`Ctx::pos`] neither
+    /// rescans the text for every key nor counts a long line from its start (either is
+    /// quadratic in the size of the file).
+    line_starts: Vec<usize>,
+    char_marks: Vec<usize>,
     spans: SpanMap,
+}
+
+/// Spacing of `Ctx::char_marks`, bytes.
+const MARK: usize = 64;
+
+fn is_char_start(b: u8) -> bool {
+    (b & 0xC0) != 0x80
 }
 
 impl<'s> Ctx<'s> {
     fn new(text: &'s str, file: Option<&Path>) -> Self {
+        let bytes = text.as_bytes();
+        let line_starts = std::iter::once(0)
+            .chain(
+                bytes
+                    .iter()
+                    .enumerate()
+                    .filter(|&(_, &b)| b == b'\n')
+                    .map(|(i, _)| i + 1),
+            )
+            .collect();
+        let char_marks = if text.is_ascii() {
+            Vec::new()
+        } else {
+            std::iter::once(0)
+                .chain(bytes.chunks(MARK).scan(0, |n, c| {
+                    *n += c.iter().filter(|&&b| is_char_start(b)).count();
+                    Some(*n)
+                }))
+                .collect()
+        };
         Ctx {
             text,
+            line_starts,
+            char_marks,
             spans: SpanMap {
                 entries: Default::default(),
                 file: file.map(|f| f.display().to_string()),
@@ -164,22 +199,23 @@ impl<'s> Ctx<'s> {
         }
     }
 
+    /// Characters before byte `off` (<= the text's length).
+    fn chars_before(&self, off: usize) -> usize {
+        if self.char_marks.is_empty() {
+            return off;
+        }
+        let k = off / MARK;
+        let rest = &self.text.as_bytes()[k * MARK..off];
+        self.char_marks[k] + rest.iter().filter(|&&b| is_char_start(b)).count()
+    }
+
     /// 1-based line and column (in characters) of a byte offset.
     fn pos(&self, off: usize) -> (usize, usize) {
-        let bytes = self.text.as_bytes();
-        let off = off.min(bytes.len());
-        let before = &bytes[..off];
-        let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
-        let start = before
-            .iter()
-            .rposition(|&b| b == b'\n')
-            .map_or(0, |i| i + 1);
-        let col = before[start..]
-            .iter()
-            .filter(|&&b| (b & 0xC0) != 0x80)
-            .count()
-            + 1;
-        (line, col)
+        let off = off.min(self.text.len());
+        // The 1-based line: how many lines start at or before `off`.
+        let line = self.line_starts.partition_point(|&s| s <= off);
+        let start = self.line_starts[line - 1];
+        (line, self.chars_before(off) - self.chars_before(start) + 1)
     }
 
     fn record(&mut self, path: &str, span: &Range<usize>) {
@@ -825,7 +861,10 @@ fn read_sph(ctx: &mut Ctx, t: &Tab) -> R<SphConfig> {
         switch: ViscositySwitch::None,
     };
     if let Some(v) = t.sub(ctx, "viscosity")? {
-        v.allow(ctx, &["alpha", "beta", "eta", "switch", "alpha_min", "decay"])?;
+        v.allow(
+            ctx,
+            &["alpha", "beta", "eta", "switch", "alpha_min", "decay"],
+        )?;
         for (k, slot) in [
             ("alpha", &mut viscosity.alpha),
             ("beta", &mut viscosity.beta),
@@ -1890,6 +1929,22 @@ mod tests {
         assert_eq!(ctx.pos(7), (2, 3)); // after two 2-byte characters
         assert_eq!(ctx.pos(10), (3, 1));
         assert_eq!(ctx.pos(1000), (3, 2));
+        // Long non-ASCII lines, across the character marks: as counted from the start.
+        let text: String = (0..500)
+            .map(|i| match i % 7 {
+                0 => "\u{e9}",
+                3 => "\n",
+                5 => "\u{1F600}",
+                _ => "ab",
+            })
+            .collect();
+        let ctx = Ctx::new(&text, None);
+        for off in (0..=text.len()).filter(|&o| text.is_char_boundary(o)) {
+            let before = &text[..off];
+            let line = before.matches('\n').count() + 1;
+            let col = before.rsplit('\n').next().unwrap().chars().count() + 1;
+            assert_eq!(ctx.pos(off), (line, col), "{off}");
+        }
     }
 
     #[test]
