@@ -136,7 +136,7 @@ pub fn run(args: Vec<OsString>) -> i32 {
             force,
             checkpoint_every,
         } => {
-            if !(checkpoint_every > 0.0) {
+            if checkpoint_every.is_nan() || checkpoint_every <= 0.0 {
                 eprintln!("error: --checkpoint-every must be a positive number of seconds, got {checkpoint_every}");
                 return 2;
             }
@@ -552,7 +552,10 @@ fn cmd_run(path: &std::path::Path, opts: RunOptions, threads: Option<usize>, qui
                 // Name the scenario the user ran in the resume command.
                 eprintln!(
                     "{}",
-                    msg.replace("hugoniot run SCENARIO", &format!("hugoniot run {}", path.display()))
+                    msg.replace(
+                        "hugoniot run SCENARIO",
+                        &format!("hugoniot run {}", path.display())
+                    )
                 );
             } else {
                 eprintln!("error: {msg}");

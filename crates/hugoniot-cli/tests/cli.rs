@@ -659,12 +659,22 @@ fn rerun_into_the_same_directory_leaves_no_stale_snapshots() {
     let few = replace(&tiny(), "output_every = 2.5e-7", "output_every = 5.0e-7");
     std::fs::write(dir.path().join("many.toml"), many).unwrap();
     std::fs::write(dir.path().join("few.toml"), few).unwrap();
-    let o = hugoniot(&["run", "many.toml", "--output", "out", "--quiet"], dir.path());
+    let o = hugoniot(
+        &["run", "many.toml", "--output", "out", "--quiet"],
+        dir.path(),
+    );
     assert_eq!(o.status.code(), Some(0), "{}", describe(&o));
     // Another scenario into the same folder is refused without --force.
-    let o = hugoniot(&["run", "few.toml", "--output", "out", "--quiet"], dir.path());
+    let o = hugoniot(
+        &["run", "few.toml", "--output", "out", "--quiet"],
+        dir.path(),
+    );
     assert_eq!(o.status.code(), Some(2), "{}", describe(&o));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("--force"), "{}", describe(&o));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("--force"),
+        "{}",
+        describe(&o)
+    );
     let o = hugoniot(
         &["run", "few.toml", "--output", "out", "--quiet", "--force"],
         dir.path(),

@@ -75,7 +75,12 @@ fn kill_and_resume(signal: &str) -> std::process::Output {
     let part = dir.path().join("part");
     let start = Instant::now();
     // A checkpoint past the first (t = 0) one: the run is under way.
-    while checkpoints(&part).iter().filter(|n| *n != "step_000000000000.ckpt").count() < 1 {
+    while checkpoints(&part)
+        .iter()
+        .filter(|n| *n != "step_000000000000.ckpt")
+        .count()
+        < 1
+    {
         assert!(
             start.elapsed() < Duration::from_secs(120),
             "no checkpoint after 2 minutes"
@@ -102,7 +107,12 @@ fn kill_and_resume(signal: &str) -> std::process::Output {
     assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
     let differ: Vec<&String> = a.keys().filter(|k| a[*k] != b[*k]).collect();
     assert!(differ.is_empty(), "the resumed run differs in {differ:?}");
-    for f in ["history.csv", "probes.csv", "profiles/axis.csv", "snapshots.pvd"] {
+    for f in [
+        "history.csv",
+        "probes.csv",
+        "profiles/axis.csv",
+        "snapshots.pvd",
+    ] {
         assert!(a.contains_key(f), "no {f}");
     }
     killed

@@ -1,3 +1,4 @@
+#![allow(clippy::result_large_err)]
 //! Fuzzing the scenario parser and validator (issue 7, item 6): arbitrary text, TOML built
 //! from a grammar of the keys of SCENARIO.md with values of every TOML type, and
 //! mutations of the shipped examples (examples/*.toml). The property: `parse` and

@@ -34,6 +34,7 @@ pub fn pi_ij(
 /// jet on a wall, alpha settles at alpha_min + tau S (alpha_max - alpha): a few per cent of
 /// alpha_max, where a constant alpha adds a bulk-viscous pressure ~ rho alpha c h |div v|.
 #[inline]
+#[allow(clippy::too_many_arguments)]
 pub fn switch_alpha(
     alpha: f64,
     alpha_min: f64,

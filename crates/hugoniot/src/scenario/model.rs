@@ -76,9 +76,10 @@ pub struct Viscosity {
 pub enum ViscositySwitch {
     /// alpha and beta everywhere.
     None,
-    /// Morris & Monaghan (1997): d alpha_i/dt = -(alpha_i - alpha_min) / tau_i
-    /// + max(-div v_i, 0) (alpha - alpha_i), tau_i = h_i / (decay c_i). alpha decays to
-    /// alpha_min in smooth flow and rises in compression.
+    /// Morris & Monaghan (1997):
+    /// d alpha_i/dt = -(alpha_i - alpha_min) / tau_i + max(-div v_i, 0) (alpha - alpha_i),
+    /// tau_i = h_i / (decay c_i). alpha decays to alpha_min in smooth flow and rises in
+    /// compression.
     MorrisMonaghan { alpha_min: f64, decay: f64 },
 }
 
