@@ -94,17 +94,33 @@ impl Kernel {
         }
     }
 
+    /// x^n for n in 1..=4, as the same products `f64::powi` forms (so the bits are
+    /// those of `powi`), without its library call.
+    #[inline(always)]
+    fn pow(x: f64, n: i32) -> f64 {
+        match n {
+            1 => x,
+            2 => x * x,
+            3 => x * (x * x),
+            4 => {
+                let x2 = x * x;
+                x2 * x2
+            }
+            _ => x.powi(n),
+        }
+    }
+
     /// W(r, h), in 1/m^d.
     #[inline(always)]
     pub fn w(&self, r: f64, h: f64) -> f64 {
-        let norm = self.sigma / h.powi(self.dim);
+        let norm = self.sigma / Self::pow(h, self.dim);
         norm * self.shape(r / h).0
     }
 
     /// dW/dr (r, h), in 1/m^(d+1); negative inside the support.
     #[inline(always)]
     pub fn dw_dr(&self, r: f64, h: f64) -> f64 {
-        let norm = self.sigma / h.powi(self.dim + 1);
+        let norm = self.sigma / Self::pow(h, self.dim + 1);
         norm * self.shape(r / h).1
     }
 
@@ -112,7 +128,7 @@ impl Kernel {
     #[inline(always)]
     pub fn w_and_dw(&self, r: f64, h: f64) -> (f64, f64) {
         let inv_h = 1.0 / h;
-        let norm = self.sigma * inv_h.powi(self.dim);
+        let norm = self.sigma * Self::pow(inv_h, self.dim);
         let (f, df) = self.shape(r * inv_h);
         (norm * f, norm * inv_h * df)
     }
@@ -191,6 +207,18 @@ mod tests {
                     assert!((w - k.w(r, h)).abs() <= 1e-15 * w.abs().max(1.0));
                     assert!((dw - k.dw_dr(r, h)).abs() <= 1e-14 * dw.abs().max(1.0));
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn pow_has_the_bits_of_powi() {
+        for x in [0.1f64, 1.2e-5, 3.7, 1.0 / 3.0, 2.5e-4 * 1.2] {
+            for n in 1..=4 {
+                // black_box: a run-time exponent, as the kernel had (a constant one is expanded
+                // by the compiler, not always in the same order).
+                let p = x.powi(std::hint::black_box(n));
+                assert_eq!(Kernel::pow(x, n).to_bits(), p.to_bits(), "{x}^{n}");
             }
         }
     }

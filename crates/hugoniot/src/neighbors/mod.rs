@@ -15,8 +15,12 @@ pub struct CellGrid<const D: usize> {
     origin: [f64; D],
     cell: f64,
     dims: [u64; D],
-    /// (cell key, particle index), sorted.
+    /// (cell key, particle index), sorted (empty when the dense table is used).
     entries: Vec<(u64, u32)>,
+    /// Dense table, when the box has few enough cells: the particles of cell k are
+    /// `members[start[k]..start[k + 1]]`, in increasing index.
+    start: Vec<u32>,
+    members: Vec<u32>,
 }
 
 impl<const D: usize> CellGrid<D> {
@@ -47,14 +51,43 @@ impl<const D: usize> CellGrid<D> {
             cell,
             dims,
             entries: Vec::new(),
+            start: Vec::new(),
+            members: Vec::new(),
         };
-        let mut entries: Vec<(u64, u32)> = x
-            .par_iter()
-            .enumerate()
-            .map(|(i, p)| (grid.key(&grid.coords(p)), i as u32))
-            .collect();
-        entries.par_sort_unstable();
-        grid.entries = entries;
+        let keys: Vec<u64> = x.par_iter().map(|p| grid.key(&grid.coords(p))).collect();
+        let cells = dims
+            .iter()
+            .try_fold(1u64, |a, &d| a.checked_mul(d))
+            .unwrap_or(u64::MAX);
+        if cells <= 4 * x.len() as u64 + 4096 {
+            // A counting sort: O(N), and a cell's members come out in index order, which
+            // is the order the sorted entries give.
+            let mut start = vec![0u32; cells as usize + 1];
+            for &k in &keys {
+                start[k as usize + 1] += 1;
+            }
+            for k in 1..start.len() {
+                start[k] += start[k - 1];
+            }
+            let mut fill = start.clone();
+            let mut members = vec![0u32; x.len()];
+            for (i, &k) in keys.iter().enumerate() {
+                let slot = &mut fill[k as usize];
+                members[*slot as usize] = i as u32;
+                *slot += 1;
+            }
+            grid.start = start;
+            grid.members = members;
+        } else {
+            // A sparse box (say, a splash spread far): sorted keys, found by binary search.
+            let mut entries: Vec<(u64, u32)> = keys
+                .into_iter()
+                .enumerate()
+                .map(|(i, k)| (k, i as u32))
+                .collect();
+            entries.par_sort_unstable();
+            grid.entries = entries;
+        }
         grid
     }
 
@@ -99,12 +132,22 @@ impl<const D: usize> CellGrid<D> {
                 continue;
             }
             let key = self.key(&cc);
-            let start = self.entries.partition_point(|e| e.0 < key);
-            for e in &self.entries[start..] {
-                if e.0 != key {
-                    break;
+            if !self.start.is_empty() {
+                let (a, b) = (
+                    self.start[key as usize] as usize,
+                    self.start[key as usize + 1] as usize,
+                );
+                for &j in &self.members[a..b] {
+                    f(j as usize);
                 }
-                f(e.1 as usize);
+            } else {
+                let start = self.entries.partition_point(|e| e.0 < key);
+                for e in &self.entries[start..] {
+                    if e.0 != key {
+                        break;
+                    }
+                    f(e.1 as usize);
+                }
             }
         }
     }
@@ -134,33 +177,45 @@ impl NeighborList {
         let h_max = h.iter().cloned().fold(0.0f64, f64::max);
         let cell = (SUPPORT * h_max).max(f64::MIN_POSITIVE);
         let grid = CellGrid::new(x, cell);
-        let lists: Vec<Vec<u32>> = (0..n_query)
+        // Blocks of particles, each filling one buffer (not one allocation per particle),
+        // joined in order: the lists do not depend on the thread count.
+        const BLOCK: usize = 512;
+        let blocks: Vec<(Vec<u32>, Vec<u32>)> = (0..n_query.div_ceil(BLOCK))
             .into_par_iter()
-            .map(|i| {
-                let mut list = Vec::with_capacity(64);
-                let xi = x[i];
-                grid.for_each_candidate(&xi, |j| {
-                    if j != i {
-                        let r2 = dist2(&xi, &x[j]);
-                        let support = SUPPORT * 0.5 * (h[i] + h[j]);
-                        if r2 < support * support {
-                            list.push(j as u32);
+            .map(|b| {
+                let range = b * BLOCK..((b + 1) * BLOCK).min(n_query);
+                let mut idx = Vec::with_capacity(range.len() * 64);
+                let mut counts = Vec::with_capacity(range.len());
+                for i in range {
+                    let before = idx.len();
+                    let xi = x[i];
+                    let hi = h[i];
+                    grid.for_each_candidate(&xi, |j| {
+                        if j != i {
+                            let r2 = dist2(&xi, &x[j]);
+                            let support = SUPPORT * 0.5 * (hi + h[j]);
+                            if r2 < support * support {
+                                idx.push(j as u32);
+                            }
                         }
-                    }
-                });
-                list
+                    });
+                    counts.push((idx.len() - before) as u32);
+                }
+                (idx, counts)
             })
             .collect();
         let mut offsets = Vec::with_capacity(n_query + 1);
         offsets.push(0);
         let mut total = 0;
-        for l in &lists {
-            total += l.len();
-            offsets.push(total);
+        for (_, counts) in &blocks {
+            for &c in counts {
+                total += c as usize;
+                offsets.push(total);
+            }
         }
         let mut indices = Vec::with_capacity(total);
-        for l in lists {
-            indices.extend_from_slice(&l);
+        for (idx, _) in blocks {
+            indices.extend_from_slice(&idx);
         }
         NeighborList { offsets, indices }
     }
