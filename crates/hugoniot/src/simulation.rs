@@ -288,7 +288,8 @@ impl<const D: usize> Simulation<D> {
             }
             self.rates.wall_ghost_start = start;
         }
-        self.neighbors = NeighborList::build(&self.particles.x, &self.particles.h, n);
+        self.neighbors
+            .rebuild(&self.particles.x, &self.particles.h, n);
         self.stage_times.neighbours += clock.lap();
         kinematics(
             &self.particles,
@@ -611,7 +612,7 @@ impl<const D: usize> Simulation<D> {
             quantity,
             value,
             position: p.x.get(i).map_or(Vec::new(), |x| x.to_vec()),
-            neighbours: if i + 1 < self.neighbors.offsets.len() {
+            neighbours: if i < self.neighbors.len() {
                 self.neighbors.of(i).len()
             } else {
                 0

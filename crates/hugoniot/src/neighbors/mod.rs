@@ -153,41 +153,70 @@ impl<const D: usize> CellGrid<D> {
     }
 }
 
-/// Neighbour lists in compressed-row form: the neighbours of i are
-/// `indices[offsets[i]..offsets[i + 1]]`.
+/// Particles per block of the neighbour lists.
+const BLOCK: usize = 512;
+
+/// Neighbour lists, block by block: the lists of particles `b BLOCK .. (b + 1) BLOCK` lie
+/// back to back in `blocks[b]`, and particle i's list starts at `starts[i + i / BLOCK]` of
+/// its block and ends where the next entry says (each block has one closing entry). A
+/// rebuild reuses every buffer, so the step loop does not allocate here once the lists
+/// have grown to their size.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct NeighborList {
-    pub offsets: Vec<usize>,
-    pub indices: Vec<u32>,
+    blocks: Vec<Vec<u32>>,
+    starts: Vec<u32>,
+    n: usize,
 }
 
 impl NeighborList {
     #[inline(always)]
     pub fn of(&self, i: usize) -> &[u32] {
-        &self.indices[self.offsets[i]..self.offsets[i + 1]]
+        let b = i / BLOCK;
+        let k = i + b;
+        &self.blocks[b][self.starts[k] as usize..self.starts[k + 1] as usize]
+    }
+
+    /// Number of particles with a list.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
     }
 
     pub fn total_pairs(&self) -> usize {
-        self.indices.len()
+        self.blocks.iter().map(|b| b.len()).sum()
     }
 
     /// Build the lists for the first `n_query` particles of `x` (owned particles; the rest,
     /// if any, are ghosts that are searched but get no list).
     pub fn build<const D: usize>(x: &[[f64; D]], h: &[f64], n_query: usize) -> Self {
+        let mut nl = NeighborList::default();
+        nl.rebuild(x, h, n_query);
+        nl
+    }
+
+    /// As `build`, into the buffers of the last build. Blocks are filled in parallel, each
+    /// in particle order: the lists do not depend on the thread count.
+    pub fn rebuild<const D: usize>(&mut self, x: &[[f64; D]], h: &[f64], n_query: usize) {
         let h_max = h.iter().cloned().fold(0.0f64, f64::max);
         let cell = (SUPPORT * h_max).max(f64::MIN_POSITIVE);
         let grid = CellGrid::new(x, cell);
-        // Blocks of particles, each filling one buffer (not one allocation per particle),
-        // joined in order: the lists do not depend on the thread count.
-        const BLOCK: usize = 512;
-        let blocks: Vec<(Vec<u32>, Vec<u32>)> = (0..n_query.div_ceil(BLOCK))
-            .into_par_iter()
-            .map(|b| {
-                let range = b * BLOCK..((b + 1) * BLOCK).min(n_query);
-                let mut idx = Vec::with_capacity(range.len() * 64);
-                let mut counts = Vec::with_capacity(range.len());
-                for i in range {
-                    let before = idx.len();
+        let nblocks = n_query.div_ceil(BLOCK);
+        self.n = n_query;
+        self.blocks.resize_with(nblocks, Vec::new);
+        self.starts.resize(n_query + nblocks, 0);
+        self.blocks
+            .par_iter_mut()
+            .zip(self.starts.par_chunks_mut(BLOCK + 1))
+            .enumerate()
+            .for_each(|(b, (idx, starts))| {
+                idx.clear();
+                let first = b * BLOCK;
+                let last = ((b + 1) * BLOCK).min(n_query);
+                for i in first..last {
+                    starts[i - first] = idx.len() as u32;
                     let xi = x[i];
                     let hi = h[i];
                     grid.for_each_candidate(&xi, |j| {
@@ -199,44 +228,44 @@ impl NeighborList {
                             }
                         }
                     });
-                    counts.push((idx.len() - before) as u32);
                 }
-                (idx, counts)
-            })
-            .collect();
-        let mut offsets = Vec::with_capacity(n_query + 1);
-        offsets.push(0);
-        let mut total = 0;
-        for (_, counts) in &blocks {
-            for &c in counts {
-                total += c as usize;
-                offsets.push(total);
+                starts[last - first] = idx.len() as u32;
+            });
+    }
+
+    /// Lists given whole (sorted or not), in the same layout.
+    pub fn from_lists(lists: &[Vec<u32>]) -> Self {
+        let n = lists.len();
+        let nblocks = n.div_ceil(BLOCK);
+        let mut nl = NeighborList {
+            blocks: vec![Vec::new(); nblocks],
+            starts: Vec::with_capacity(n + nblocks),
+            n,
+        };
+        for (b, chunk) in lists.chunks(BLOCK).enumerate() {
+            for l in chunk {
+                nl.starts.push(nl.blocks[b].len() as u32);
+                nl.blocks[b].extend_from_slice(l);
             }
+            nl.starts.push(nl.blocks[b].len() as u32);
         }
-        let mut indices = Vec::with_capacity(total);
-        for (idx, _) in blocks {
-            indices.extend_from_slice(&idx);
-        }
-        NeighborList { offsets, indices }
+        nl
     }
 
     /// The obvious O(N^2) search, the reference the cell list is tested against.
     pub fn brute_force<const D: usize>(x: &[[f64; D]], h: &[f64], n_query: usize) -> Self {
-        let mut offsets = vec![0];
-        let mut indices = Vec::new();
-        for i in 0..n_query {
-            let mut list: Vec<u32> = (0..x.len())
-                .filter(|&j| {
-                    let s = SUPPORT * 0.5 * (h[i] + h[j]);
-                    j != i && dist2(&x[i], &x[j]) < s * s
-                })
-                .map(|j| j as u32)
-                .collect();
-            list.sort_unstable();
-            indices.extend_from_slice(&list);
-            offsets.push(indices.len());
-        }
-        NeighborList { offsets, indices }
+        let lists: Vec<Vec<u32>> = (0..n_query)
+            .map(|i| {
+                (0..x.len())
+                    .filter(|&j| {
+                        let s = SUPPORT * 0.5 * (h[i] + h[j]);
+                        j != i && dist2(&x[i], &x[j]) < s * s
+                    })
+                    .map(|j| j as u32)
+                    .collect()
+            })
+            .collect();
+        Self::from_lists(&lists)
     }
 }
 

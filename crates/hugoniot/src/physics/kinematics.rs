@@ -39,95 +39,101 @@ pub fn kinematics<const D: usize>(
 ) {
     let n = rates.drho.len();
     let k = prm.kernel;
-    let results: Vec<Kin<D>> = (0..n)
-        .into_par_iter()
-        .map(|i| {
-            let xi = p.x[i];
-            let vi = p.v[i];
-            let hi = p.h[i];
-            let neigh = nl.of(i);
-            let mut l = identity::<D>();
-            if prm.gradient_correction {
-                let mut m = [[0.0; D]; D];
-                for &j in neigh {
-                    let j = j as usize;
-                    let xij = sub(&xi, &p.x[j]);
-                    let r = norm2(&xij).sqrt();
-                    let g = k.gradient(&xij, r, 0.5 * (hi + p.h[j]));
-                    let vol = p.mass[j] / p.rho[j];
-                    for a in 0..D {
-                        for b in 0..D {
-                            m[a][b] -= vol * xij[a] * g[b];
-                        }
-                    }
-                }
-                if let Some(inv) = invert(&m) {
-                    for a in 0..D {
-                        for b in 0..D {
-                            l[a][b] = inv[b][a];
-                        }
-                    }
-                }
-            }
-            let mut drho = 0.0;
-            let mut grad_v = [[0.0; D]; D];
-            let mut rho_sum = if prm.summation_density {
-                p.mass[i] * k.w(0.0, hi)
-            } else {
-                0.0
-            };
-            let mut xsph_dv = [0.0; D];
+    let one = |i: usize| -> Kin<D> {
+        let xi = p.x[i];
+        let vi = p.v[i];
+        let hi = p.h[i];
+        let neigh = nl.of(i);
+        let mut l = identity::<D>();
+        if prm.gradient_correction {
+            let mut m = [[0.0; D]; D];
             for &j in neigh {
                 let j = j as usize;
                 let xij = sub(&xi, &p.x[j]);
                 let r = norm2(&xij).sqrt();
-                let hij = 0.5 * (hi + p.h[j]);
-                let (w, dw) = k.w_and_dw(r, hij);
-                let mut g = [0.0; D];
-                if r > 0.0 {
-                    for a in 0..D {
-                        g[a] = dw / r * xij[a];
-                    }
-                }
-                let g = if prm.gradient_correction {
-                    mat_vec(&l, &g)
-                } else {
-                    g
-                };
-                let vij = sub(&vi, &p.v[j]);
+                let g = k.gradient(&xij, r, 0.5 * (hi + p.h[j]));
                 let vol = p.mass[j] / p.rho[j];
-                let mut vg = 0.0;
                 for a in 0..D {
-                    vg += vij[a] * g[a];
                     for b in 0..D {
-                        grad_v[a][b] -= vol * vij[a] * g[b];
-                    }
-                }
-                drho += vol * vg;
-                if prm.summation_density {
-                    rho_sum += p.mass[j] * w;
-                }
-                if prm.xsph != 0.0 {
-                    let f = prm.xsph * p.mass[j] / (0.5 * (p.rho[i] + p.rho[j])) * w;
-                    for a in 0..D {
-                        xsph_dv[a] -= f * vij[a];
+                        m[a][b] -= vol * xij[a] * g[b];
                     }
                 }
             }
-            Kin {
-                correction: l,
-                drho: p.rho[i] * drho,
-                rho_sum,
-                grad_v,
-                xsph_dv,
+            if let Some(inv) = invert(&m) {
+                for a in 0..D {
+                    for b in 0..D {
+                        l[a][b] = inv[b][a];
+                    }
+                }
             }
-        })
-        .collect();
-    for (i, r) in results.into_iter().enumerate() {
-        rates.correction[i] = r.correction;
-        rates.drho[i] = r.drho;
-        rates.rho_sum[i] = r.rho_sum;
-        rates.grad_v[i] = r.grad_v;
-        rates.xsph_dv[i] = r.xsph_dv;
-    }
+        }
+        let mut drho = 0.0;
+        let mut grad_v = [[0.0; D]; D];
+        let mut rho_sum = if prm.summation_density {
+            p.mass[i] * k.w(0.0, hi)
+        } else {
+            0.0
+        };
+        let mut xsph_dv = [0.0; D];
+        for &j in neigh {
+            let j = j as usize;
+            let xij = sub(&xi, &p.x[j]);
+            let r = norm2(&xij).sqrt();
+            let hij = 0.5 * (hi + p.h[j]);
+            let (w, dw) = k.w_and_dw(r, hij);
+            let mut g = [0.0; D];
+            if r > 0.0 {
+                for a in 0..D {
+                    g[a] = dw / r * xij[a];
+                }
+            }
+            let g = if prm.gradient_correction {
+                mat_vec(&l, &g)
+            } else {
+                g
+            };
+            let vij = sub(&vi, &p.v[j]);
+            let vol = p.mass[j] / p.rho[j];
+            let mut vg = 0.0;
+            for a in 0..D {
+                vg += vij[a] * g[a];
+                for b in 0..D {
+                    grad_v[a][b] -= vol * vij[a] * g[b];
+                }
+            }
+            drho += vol * vg;
+            if prm.summation_density {
+                rho_sum += p.mass[j] * w;
+            }
+            if prm.xsph != 0.0 {
+                let f = prm.xsph * p.mass[j] / (0.5 * (p.rho[i] + p.rho[j])) * w;
+                for a in 0..D {
+                    xsph_dv[a] -= f * vij[a];
+                }
+            }
+        }
+        Kin {
+            correction: l,
+            drho: p.rho[i] * drho,
+            rho_sum,
+            grad_v,
+            xsph_dv,
+        }
+    };
+    // Written in place (no per-step result buffer).
+    rates.correction[..n]
+        .par_iter_mut()
+        .zip(rates.drho[..n].par_iter_mut())
+        .zip(rates.rho_sum[..n].par_iter_mut())
+        .zip(rates.grad_v[..n].par_iter_mut())
+        .zip(rates.xsph_dv[..n].par_iter_mut())
+        .enumerate()
+        .for_each(|(i, ((((c, d), rs), g), x))| {
+            let r = one(i);
+            *c = r.correction;
+            *d = r.drho;
+            *rs = r.rho_sum;
+            *g = r.grad_v;
+            *x = r.xsph_dv;
+        });
 }

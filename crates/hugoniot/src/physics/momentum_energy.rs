@@ -44,120 +44,127 @@ pub fn momentum_energy<const D: usize>(
     } else {
         0.0
     };
-    let results: Vec<([f64; D], f64, f64, [f64; D])> = (0..n)
-        .into_par_iter()
-        .map(|i| {
-            let xi = p.x[i];
-            let vi = p.v[i];
-            let hi = p.h[i];
-            let mut acc_total = [0.0; D];
-            let mut acc_wall = [0.0; D];
-            let mut de = 0.0;
-            let mut max_mu = 0.0f64;
-            let sig_i = stress_block::<D>(p.pressure[i], &p.stress_dev[i]);
-            for &j in nl.of(i) {
-                let j = j as usize;
-                let mut acc = [0.0; D];
-                let xij = sub(&xi, &p.x[j]);
-                let r2 = norm2(&xij);
-                let r = r2.sqrt();
-                let hij = 0.5 * (hi + p.h[j]);
-                let w_of = |r: f64| k.w(r, hij);
-                let mut g = k.gradient(&xij, r, hij);
-                if prm.gradient_correction {
-                    let (li, lj) = (&corr[i], &corr[j]);
-                    let mut gc = [0.0; D];
-                    for a in 0..D {
-                        let mut s = 0.0;
-                        for b in 0..D {
-                            s += 0.5 * (li[a][b] + lj[a][b]) * g[b];
-                        }
-                        gc[a] = s;
-                    }
-                    g = gc;
-                }
-                let vij = sub(&vi, &p.v[j]);
-                let vx = dot(&vij, &xij);
-                // With the viscosity switch the pair uses the mean of the two alphas, and
-                // beta scaled with it.
-                let (alpha, beta) = if switched {
-                    let a = 0.5 * (p.av_alpha[i] + p.av_alpha[j]);
-                    (a, visc.beta * a * inv_alpha_max)
-                } else {
-                    (visc.alpha, visc.beta)
-                };
-                let (pi, mu) = pi_ij(
-                    vx,
-                    r2,
-                    hij,
-                    0.5 * (p.sound_speed[i] + p.sound_speed[j]),
-                    0.5 * (p.rho[i] + p.rho[j]),
-                    alpha,
-                    beta,
-                    visc.eta,
-                );
-                max_mu = max_mu.max(-mu);
-                if let Some((_, n_exp)) = prm.artificial_stress {
-                    let dp = hij / prm.h_factor;
-                    let f = (w_of(r) / k.w(dp, hij)).powf(n_exp);
-                    let (ri, rj) = (&art[i], &art[j]);
-                    for a in 0..D {
-                        let mut t = 0.0;
-                        for b in 0..D {
-                            t += (ri[a][b] + rj[a][b]) * g[b];
-                        }
-                        acc[a] += p.mass[j] * f * t;
-                    }
-                }
-                if prm.strength {
-                    // Full stress sigma = -p I + S (tension positive):
-                    //   a_i^a += m_j (sigma_i^ab + sigma_j^ab)/(rho_i rho_j) G^b - m_j Pi G^a
-                    //   de_i  += -m_j sigma_i^ab v_ij^a G^b/(rho_i rho_j) + m_j Pi/2 v_ij . G
-                    let w = p.mass[j] / (p.rho[i] * p.rho[j]);
-                    let sj = stress_block::<D>(p.pressure[j], &p.stress_dev[j]);
-                    let mut work = 0.0;
-                    for a in 0..D {
-                        let mut t = 0.0;
-                        for b in 0..D {
-                            t += (sig_i[a][b] + sj[a][b]) * g[b];
-                            work += sig_i[a][b] * vij[a] * g[b];
-                        }
-                        acc[a] += w * t - p.mass[j] * pi * g[a];
-                    }
-                    de += -w * work + 0.5 * p.mass[j] * pi * dot(&vij, &g);
-                } else {
-                    let f =
-                        p.mass[j] * ((p.pressure[i] + p.pressure[j]) / (p.rho[i] * p.rho[j]) + pi);
-                    for a in 0..D {
-                        acc[a] -= f * g[a];
-                    }
-                    de += p.mass[j]
-                        * (p.pressure[i] / (p.rho[i] * p.rho[j]) + 0.5 * pi)
-                        * dot(&vij, &g);
-                }
+    let one = |i: usize| -> ([f64; D], f64, f64, [f64; D]) {
+        let xi = p.x[i];
+        let vi = p.v[i];
+        let hi = p.h[i];
+        let mut acc_total = [0.0; D];
+        let mut acc_wall = [0.0; D];
+        let mut de = 0.0;
+        let mut max_mu = 0.0f64;
+        let sig_i = stress_block::<D>(p.pressure[i], &p.stress_dev[i]);
+        for &j in nl.of(i) {
+            let j = j as usize;
+            let mut acc = [0.0; D];
+            let xij = sub(&xi, &p.x[j]);
+            let r2 = norm2(&xij);
+            let r = r2.sqrt();
+            let hij = 0.5 * (hi + p.h[j]);
+            let w_of = |r: f64| k.w(r, hij);
+            let mut g = k.gradient(&xij, r, hij);
+            if prm.gradient_correction {
+                let (li, lj) = (&corr[i], &corr[j]);
+                let mut gc = [0.0; D];
                 for a in 0..D {
-                    acc_total[a] += acc[a];
-                }
-                if j >= split {
-                    for a in 0..D {
-                        acc_wall[a] += acc[a];
+                    let mut s = 0.0;
+                    for b in 0..D {
+                        s += 0.5 * (li[a][b] + lj[a][b]) * g[b];
                     }
+                    gc[a] = s;
+                }
+                g = gc;
+            }
+            let vij = sub(&vi, &p.v[j]);
+            let vx = dot(&vij, &xij);
+            // With the viscosity switch the pair uses the mean of the two alphas, and
+            // beta scaled with it.
+            let (alpha, beta) = if switched {
+                let a = 0.5 * (p.av_alpha[i] + p.av_alpha[j]);
+                (a, visc.beta * a * inv_alpha_max)
+            } else {
+                (visc.alpha, visc.beta)
+            };
+            let (pi, mu) = pi_ij(
+                vx,
+                r2,
+                hij,
+                0.5 * (p.sound_speed[i] + p.sound_speed[j]),
+                0.5 * (p.rho[i] + p.rho[j]),
+                alpha,
+                beta,
+                visc.eta,
+            );
+            max_mu = max_mu.max(-mu);
+            if let Some((_, n_exp)) = prm.artificial_stress {
+                let dp = hij / prm.h_factor;
+                let f = (w_of(r) / k.w(dp, hij)).powf(n_exp);
+                let (ri, rj) = (&art[i], &art[j]);
+                for a in 0..D {
+                    let mut t = 0.0;
+                    for b in 0..D {
+                        t += (ri[a][b] + rj[a][b]) * g[b];
+                    }
+                    acc[a] += p.mass[j] * f * t;
                 }
             }
-            (acc_total, de, max_mu, acc_wall)
-        })
-        .collect();
+            if prm.strength {
+                // Full stress sigma = -p I + S (tension positive):
+                //   a_i^a += m_j (sigma_i^ab + sigma_j^ab)/(rho_i rho_j) G^b - m_j Pi G^a
+                //   de_i  += -m_j sigma_i^ab v_ij^a G^b/(rho_i rho_j) + m_j Pi/2 v_ij . G
+                let w = p.mass[j] / (p.rho[i] * p.rho[j]);
+                let sj = stress_block::<D>(p.pressure[j], &p.stress_dev[j]);
+                let mut work = 0.0;
+                for a in 0..D {
+                    let mut t = 0.0;
+                    for b in 0..D {
+                        t += (sig_i[a][b] + sj[a][b]) * g[b];
+                        work += sig_i[a][b] * vij[a] * g[b];
+                    }
+                    acc[a] += w * t - p.mass[j] * pi * g[a];
+                }
+                de += -w * work + 0.5 * p.mass[j] * pi * dot(&vij, &g);
+            } else {
+                let f = p.mass[j] * ((p.pressure[i] + p.pressure[j]) / (p.rho[i] * p.rho[j]) + pi);
+                for a in 0..D {
+                    acc[a] -= f * g[a];
+                }
+                de +=
+                    p.mass[j] * (p.pressure[i] / (p.rho[i] * p.rho[j]) + 0.5 * pi) * dot(&vij, &g);
+            }
+            for a in 0..D {
+                acc_total[a] += acc[a];
+            }
+            if j >= split {
+                for a in 0..D {
+                    acc_wall[a] += acc[a];
+                }
+            }
+        }
+        (acc_total, de, max_mu, acc_wall)
+    };
+    // Written in place (no per-step result buffer).
     let walls = split != usize::MAX;
     if walls {
         rates.acc_wall.resize(n, [0.0; D]);
-    }
-    for (i, (a, de, mu, aw)) in results.into_iter().enumerate() {
-        rates.acc[i] = a;
-        rates.de[i] = de;
-        rates.max_mu[i] = mu;
-        if walls {
-            rates.acc_wall[i] = aw;
-        }
+        rates.acc[..n]
+            .par_iter_mut()
+            .zip(rates.de[..n].par_iter_mut())
+            .zip(rates.max_mu[..n].par_iter_mut())
+            .zip(rates.acc_wall[..n].par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (((a, de), mu), aw))| {
+                (*a, *de, *mu, *aw) = one(i);
+            });
+    } else {
+        rates.acc[..n]
+            .par_iter_mut()
+            .zip(rates.de[..n].par_iter_mut())
+            .zip(rates.max_mu[..n].par_iter_mut())
+            .enumerate()
+            .for_each(|(i, ((a, de), mu))| {
+                let r = one(i);
+                (*a, *de, *mu) = (r.0, r.1, r.2);
+            });
     }
 }
 
