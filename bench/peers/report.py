@@ -1,0 +1,181 @@
+"""Collect the peer runs of run.sh into one table (stdout) and one JSON file.
+
+particle-steps/s = moving particles x steps / loop wall seconds, each code's own loop timer:
+hugoniot's summary.json `wall_seconds` (the time loop), PySPH's "Run took" (Application.solve:
+the integration loop, after code generation and compilation in setup), LAMMPS' "Loop time".
+pair interactions/s = particle-steps/s x mean neighbours.
+"""
+import argparse
+import json
+import os
+import re
+import sys
+
+import numpy
+
+
+def ours(work, case, n):
+    path = os.path.join(work, f"ours_{case}_{n}", "summary.json")
+    with open(path) as f:
+        s = json.load(f)
+    return {
+        "code": "hugoniot",
+        "particles": s["particles"],
+        "steps": s["steps"],
+        "wall_seconds": s["wall_seconds"],
+        "particle_steps_per_second": s["particle_steps_per_second"],
+        "mean_neighbours": s["mean_neighbours"],
+        "pair_interactions_per_second": s["pair_interactions_per_second"],
+        "timer": "summary.json wall_seconds (time loop)",
+    }
+
+
+def pysph_neighbours(work):
+    """Mean bar-bar neighbours (self included) within PySPH's support 2 h = 2 hdx dx at t = 0."""
+    sys.path.insert(0, os.path.join(work, "pysph"))
+    import taylor_bar_s18 as tb  # noqa: E402  (the patched copy; importing does not run it)
+
+    support = 2.0 * tb.hdx * tb.dx
+    xarr = numpy.arange(-tb.bar_width / 2.0, tb.bar_width / 2.0 + tb.dx, tb.dx)
+    yarr = numpy.arange(4 * tb.dx, 0.0254 + 4 * tb.dx, tb.dx)
+    x, y = numpy.meshgrid(xarr, yarr)
+    p = numpy.c_[x.ravel(), y.ravel()]
+    d2 = ((p[:, None, :] - p[None, :, :]) ** 2).sum(-1)
+    return float((d2 < support * support).sum(1).mean())
+
+
+def pysph(work, n, steps, nb):
+    path = os.path.join(work, "pysph", f"pysph_{n}.log")
+    if not os.path.exists(path):
+        return None
+    text = open(path).read()
+    took = re.findall(r"Run took: ([0-9.eE+-]+) secs", text)
+    bar = re.search(r"^\s*bar: (\d+)", text, re.M)
+    total = re.search(r"^\s*Total: (\d+)", text, re.M)
+    if not took or not bar:
+        return None
+    wall = float(took[-1])
+    moving = int(bar.group(1))
+    pss = moving * steps / wall
+    return {
+        "code": "PySPH 1.0b2" + (" (OpenMP)" if n > 1 else ""),
+        "particles": moving,
+        "particles_with_plate": int(total.group(1)) if total else None,
+        "steps": steps,
+        "wall_seconds": wall,
+        "particle_steps_per_second": pss,
+        "mean_neighbours": nb,
+        "pair_interactions_per_second": pss * nb,
+        "timer": "PySPH 'Run took' (Application.solve, after setup/compilation)",
+    }
+
+
+def lammps(work, n):
+    path = os.path.join(work, "lammps", f"log_{n}.lammps")
+    if not os.path.exists(path):
+        return None
+    text = open(path).read()
+    m = re.findall(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", text)
+    nb = re.findall(r"MEAN_NEIGHBOURS ([0-9.eE+-]+)", text)
+    if not m:
+        return None
+    wall, procs, steps, atoms = m[-1]
+    wall, steps, atoms = float(wall), int(steps), int(atoms)
+    pss = atoms * steps / wall
+    nbv = float(nb[-1]) if nb else None
+    return {
+        "code": "LAMMPS smd/tlsph" + (f" (MPI x{procs})" if int(procs) > 1 else ""),
+        "particles": atoms,
+        "steps": steps,
+        "wall_seconds": wall,
+        "particle_steps_per_second": pss,
+        "mean_neighbours": nbv,
+        "pair_interactions_per_second": pss * nbv if nbv else None,
+        "timer": "LAMMPS 'Loop time' (run, after setup)",
+    }
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--work", required=True)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--cores", required=True)
+    ap.add_argument("--steps-2d", type=int, required=True)
+    ap.add_argument("--dt-2d", type=float, required=True)
+    ap.add_argument("--bench-json")
+    a = ap.parse_args()
+    cores = [int(c) for c in a.cores.split()]
+    status = open(os.path.join(a.work, "status.txt")).read().splitlines()
+
+    nb2d = pysph_neighbours(a.work)
+    rows = []
+    ratios = []
+    for case, peer_of in (("taylor_bar_2d", lambda n: pysph(a.work, n, a.steps_2d, nb2d)),
+                          ("taylor_bar_3d", lambda n: lammps(a.work, n))):
+        for n in cores:
+            o = ours(a.work, case[-2:], n)
+            p = peer_of(n)
+            o.update(case=case, cores=n)
+            rows.append(o)
+            r = {"case": case, "cores": n}
+            if p is None:
+                why = [s for s in status if s.split(":")[0].split()[1:] == [str(n)]
+                       and s.startswith(("pysph" if case.endswith("2d") else "lammps"))]
+                r["peer"] = None
+                r["why"] = "; ".join(why) or "peer output not found"
+            else:
+                p.update(case=case, cores=n)
+                rows.append(p)
+                r["peer"] = p["code"]
+                r["particle_steps_ratio"] = o["particle_steps_per_second"] / p["particle_steps_per_second"]
+                if p["pair_interactions_per_second"]:
+                    r["pair_interactions_ratio"] = (o["pair_interactions_per_second"]
+                                                    / p["pair_interactions_per_second"])
+            ratios.append(r)
+
+    hdr = f"{'case':<14} {'code':<26} {'cores':>5} {'particles':>9} {'steps':>6} {'wall s':>8} " \
+          f"{'particle-steps/s':>16} {'pairs/s':>10} {'neighbours':>10}"
+    print()
+    print(hdr)
+    print("-" * len(hdr))
+    for x in rows:
+        pis = x["pair_interactions_per_second"]
+        nb = x["mean_neighbours"]
+        print(f"{x['case']:<14} {x['code']:<26} {x['cores']:>5} {x['particles']:>9} {x['steps']:>6} "
+              f"{x['wall_seconds']:>8.2f} {x['particle_steps_per_second']:>16.3e} "
+              f"{(f'{pis:.3e}' if pis else '-'):>10} {(f'{nb:.1f}' if nb else '-'):>10}")
+    print()
+    print(f"{'case':<14} {'cores':>5} {'peer':<26} {'ours/peer particle-steps/s':>27} {'ours/peer pairs/s':>18}")
+    for r in ratios:
+        if r["peer"] is None:
+            print(f"{r['case']:<14} {r['cores']:>5} {'(not measured)':<26} {r['why']}")
+        else:
+            pr = r.get("pair_interactions_ratio")
+            print(f"{r['case']:<14} {r['cores']:>5} {r['peer']:<26} {r['particle_steps_ratio']:>27.2f} "
+                  f"{(f'{pr:.2f}' if pr else '-'):>18}")
+    print()
+    print("PySPH particles: the 1407 bar particles it integrates (its 80 plate particles are sources only).")
+    print("The machine may be shared: the figures are as noisy as its load.")
+
+    bench = None
+    if a.bench_json and os.path.exists(a.bench_json):
+        with open(a.bench_json) as f:
+            bench = json.load(f)
+    doc = {
+        "note": "particle-steps/s over each code's own time-loop timer; see bench/peers/README.md",
+        "work_directory": a.work,
+        "cpu_count": os.cpu_count(),
+        "load_average": os.getloadavg(),
+        "runs": rows,
+        "ratios": ratios,
+        "not_measured": status,
+        "hugoniot_bench": bench,
+    }
+    os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
+    with open(a.out, "w") as f:
+        json.dump(doc, f, indent=2)
+    print(f"wrote {a.out}")
+
+
+if __name__ == "__main__":
+    main()
