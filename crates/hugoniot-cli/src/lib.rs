@@ -547,18 +547,15 @@ fn cmd_run(path: &std::path::Path, opts: RunOptions, threads: Option<usize>, qui
             0
         }
         Err(e) => {
-            let msg = e.to_string();
-            if matches!(e, hugoniot::run::RunError::Interrupted { .. }) {
-                // Name the scenario the user ran in the resume command.
+            if let hugoniot::run::RunError::Interrupted { output, .. } = &e {
+                eprintln!("{e}");
                 eprintln!(
-                    "{}",
-                    msg.replace(
-                        "hugoniot run SCENARIO",
-                        &format!("hugoniot run {}", path.display())
-                    )
+                    "  resume with: hugoniot run {} --output {} --resume",
+                    path.display(),
+                    output.display()
                 );
             } else {
-                eprintln!("error: {msg}");
+                eprintln!("error: {e}");
             }
             e.exit_code()
         }

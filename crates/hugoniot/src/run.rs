@@ -77,7 +77,7 @@ impl fmt::Display for RunError {
                 output,
             } => write!(
                 f,
-                "interrupted by {}: the state is saved in {}\n  resume with: hugoniot run SCENARIO --output {} --resume",
+                "interrupted by {}: the state is saved in {}; run the same scenario with --output {} --resume to continue",
                 signal_name(*signal),
                 checkpoint.display(),
                 output.display()

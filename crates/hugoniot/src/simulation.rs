@@ -372,12 +372,7 @@ impl<const D: usize> Simulation<D> {
 
     /// The stable step at the current state (including dt_max).
     pub fn stable_dt(&self) -> f64 {
-        let (dt, _) = integrate::stable_dt(
-            &self.particles,
-            &self.rates,
-            self.cfl,
-            self.params.viscosity.beta,
-        );
+        let (dt, _) = self.limiting_particle();
         // Stiff penalty walls (stiffness > 1) cut the step of the particles in contact to
         // dt_CFL / sqrt(stiffness) (see boundary::walls).
         let mut dt = dt;
