@@ -46,9 +46,10 @@ pub fn kick_drift<const D: usize>(
         .zip(half.e.par_iter_mut())
         .enumerate()
         .for_each(|(i, ((((((x, v), rho), e), hv), hrho), he))| {
+            let xsph = r.xsph_dv.get(i).copied().unwrap_or([0.0; D]);
             for k in 0..D {
                 hv[k] = v[k] + hdt * r.acc[i][k];
-                x[k] += dt * (hv[k] + r.xsph_dv[i][k]);
+                x[k] += dt * (hv[k] + xsph[k]);
                 v[k] = hv[k] + hdt * r.acc[i][k];
             }
             *hrho = *rho + hdt * r.drho[i];

@@ -775,6 +775,11 @@ fn run_dim<const D: usize>(
         }
         good.buf.clear();
         sim.transfer(&mut good);
+        if good.buf.capacity() > good.buf.len() + good.buf.len() / 16 {
+            // The buffer grew by doubling: give back the slack (up to half of it), which
+            // would otherwise cost as much memory per particle as the copy itself.
+            good.buf.shrink_to_fit();
+        }
         let mut failure = sim.advance(dt).err();
         if failure.is_none() && sim.dt_stable < 1e-6 * dt0 {
             // The time step collapsed: name the particle that sets it.

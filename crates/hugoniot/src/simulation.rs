@@ -104,9 +104,20 @@ impl<const D: usize> Simulation<D> {
             artificial_stress: sc.sph.artificial_stress.map(|a| (a.epsilon, a.n)),
             h_factor: sc.sph.h_factor,
         };
+        let mut rates = Rates::new(n);
+        // Buffers of options that are off are not kept.
+        if !params.gradient_correction {
+            rates.correction = Vec::new();
+        }
+        if !params.summation_density {
+            rates.rho_sum = Vec::new();
+        }
+        if params.xsph == 0.0 {
+            rates.xsph_dv = Vec::new();
+        }
         let mut sim = Simulation {
             particles,
-            rates: Rates::new(n),
+            rates,
             params,
             materials: sc.materials.clone(),
             neighbors: NeighborList::default(),

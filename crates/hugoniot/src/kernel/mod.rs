@@ -45,47 +45,40 @@ impl Kernel {
     }
 
     /// f(q) and df/dq for q = r/h >= 0.
+    /// (f(q), f'(q)) of the kernel shape, 0 beyond the support. Branch-free (clamped
+    /// polynomials): the pair loops evaluate it for neighbours at random q, where an
+    /// `if q < 1` is mispredicted often enough to cost more than the arithmetic.
     #[inline(always)]
     fn shape(&self, q: f64) -> (f64, f64) {
-        if q >= SUPPORT {
-            return (0.0, 0.0);
-        }
         match self.kind {
             KernelKind::CubicSpline => {
-                if q < 1.0 {
-                    (
-                        1.0 - 1.5 * q * q + 0.75 * q * q * q,
-                        -3.0 * q + 2.25 * q * q,
-                    )
-                } else {
-                    let t = 2.0 - q;
-                    (0.25 * t * t * t, -0.75 * t * t)
-                }
+                // 1 - 1.5 q^2 + 0.75 q^3 = (2 - q)^3 / 4 - (1 - q)^3 on [0, 1], (2 - q)^3 / 4
+                // on [1, 2].
+                let t = (2.0 - q).max(0.0);
+                let u = (1.0 - q).max(0.0);
+                let (t2, u2) = (t * t, u * u);
+                (0.25 * t2 * t - u2 * u, -0.75 * t2 + 3.0 * u2)
             }
             KernelKind::WendlandC2 => {
-                let t = 1.0 - 0.5 * q;
+                let t = (1.0 - 0.5 * q).max(0.0);
                 if self.dim == 1 {
-                    // (1 - q/2)^3 (1 + 3q/2)
                     let t2 = t * t;
                     (
                         t2 * t * (1.0 + 1.5 * q),
                         -1.5 * t2 * (1.0 + 1.5 * q) + 1.5 * t2 * t,
                     )
                 } else {
-                    // (1 - q/2)^4 (1 + 2q); df/dq = -5 q (1 - q/2)^3
                     let t3 = t * t * t;
                     (t3 * t * (1.0 + 2.0 * q), -5.0 * q * t3)
                 }
             }
             KernelKind::WendlandC4 => {
-                let t = 1.0 - 0.5 * q;
+                let t = (1.0 - 0.5 * q).max(0.0);
                 if self.dim == 1 {
-                    // (1 - q/2)^5 (1 + 5q/2 + 2q^2)
                     let t4 = t * t * t * t;
                     let p = 1.0 + 2.5 * q + 2.0 * q * q;
                     (t4 * t * p, -2.5 * t4 * p + t4 * t * (2.5 + 4.0 * q))
                 } else {
-                    // (1 - q/2)^6 (1 + 3q + 35/12 q^2)
                     let t5 = t * t * t * t * t;
                     let p = 1.0 + 3.0 * q + 35.0 / 12.0 * q * q;
                     (t5 * t * p, -3.0 * t5 * p + t5 * t * (3.0 + 35.0 / 6.0 * q))
@@ -94,8 +87,6 @@ impl Kernel {
         }
     }
 
-    /// x^n for n in 1..=4, as the same products `f64::powi` forms (so the bits are
-    /// those of `powi`), without its library call.
     #[inline(always)]
     fn pow(x: f64, n: i32) -> f64 {
         match n {
@@ -134,6 +125,18 @@ impl Kernel {
     }
 
     /// grad_i W(x_i - x_j, h): dW/dr * x_ij / r (zero at r = 0).
+    /// (dW/dr)/r at distance r with 1/h = `inv_h` (0 at r = 0): grad_i W = this x_ij. Two
+    /// divisions fewer than `gradient` when 1/h is at hand.
+    #[inline(always)]
+    pub fn grad_over_r(&self, r: f64, inv_h: f64) -> f64 {
+        if r > 0.0 {
+            let norm = self.sigma * Self::pow(inv_h, self.dim + 1);
+            norm * self.shape(r * inv_h).1 / r
+        } else {
+            0.0
+        }
+    }
+
     #[inline(always)]
     pub fn gradient<const D: usize>(&self, x_ij: &[f64; D], r: f64, h: f64) -> [f64; D] {
         let mut g = [0.0; D];

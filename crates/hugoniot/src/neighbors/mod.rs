@@ -15,6 +15,8 @@ pub struct CellGrid<const D: usize> {
     origin: [f64; D],
     cell: f64,
     dims: [u64; D],
+    /// A query covers the cells within `reach` of its own along each axis.
+    reach: i64,
     /// (cell key, particle index), sorted (empty when the dense table is used).
     entries: Vec<(u64, u32)>,
     /// Dense table, when the box has few enough cells: the particles of cell k are
@@ -24,8 +26,15 @@ pub struct CellGrid<const D: usize> {
 }
 
 impl<const D: usize> CellGrid<D> {
-    /// Bin `x` into cells of edge `cell` (> 0).
+    /// Bin `x` into cells of edge `cell` (> 0); a query visits the 3^D cells around it.
     pub fn new(x: &[[f64; D]], cell: f64) -> Self {
+        Self::with_reach(x, cell, 1)
+    }
+
+    /// As `new`, but a query visits the (2 reach + 1)^D cells around it: with cells of
+    /// half the search radius and reach 2, the candidates fill 5^3 half-cells, (5/6)^3 =
+    /// 58% of the volume of 3^3 whole cells.
+    pub fn with_reach(x: &[[f64; D]], cell: f64, reach: usize) -> Self {
         let mut lo = [f64::INFINITY; D];
         let mut hi = [f64::NEG_INFINITY; D];
         for p in x {
@@ -50,6 +59,7 @@ impl<const D: usize> CellGrid<D> {
             origin: lo,
             cell,
             dims,
+            reach: reach.max(1) as i64,
             entries: Vec::new(),
             start: Vec::new(),
             members: Vec::new(),
@@ -110,20 +120,25 @@ impl<const D: usize> CellGrid<D> {
         key
     }
 
-    /// Call `f(j)` for every particle in the 3^D cells around `p` (candidates; the
-    /// caller checks the distance). Order: by cell key, then particle index.
+    /// Call `f(j)` for every particle in the cells within `reach` of `p`'s cell (candidates;
+    /// the caller checks the distance). Order: by cell key, then particle index. The cells
+    /// of one row along the first axis have consecutive keys, so a row is one range.
     #[inline]
     pub fn for_each_candidate(&self, p: &[f64; D], mut f: impl FnMut(usize)) {
         let c = self.coords(p);
-        let count = 3usize.pow(D as u32);
-        for n in 0..count {
-            let mut cc = [0i64; D];
+        let r = self.reach;
+        let side = (2 * r + 1) as usize;
+        let rows = side.pow(D as u32 - 1);
+        let x_lo = (c[0] - r).max(0);
+        let x_hi = (c[0] + r).min(self.dims[0] as i64 - 1);
+        for n in 0..rows {
+            let mut cc = c;
             let mut m = n;
             let mut ok = true;
             // The last axis varies slowest, so keys come out in increasing order.
-            for k in 0..D {
-                cc[k] = c[k] + (m % 3) as i64 - 1;
-                m /= 3;
+            for k in 1..D {
+                cc[k] = c[k] + (m % side) as i64 - r;
+                m /= side;
                 if cc[k] < 0 || cc[k] >= self.dims[k] as i64 {
                     ok = false;
                 }
@@ -131,19 +146,21 @@ impl<const D: usize> CellGrid<D> {
             if !ok {
                 continue;
             }
-            let key = self.key(&cc);
+            cc[0] = x_lo;
+            let key_lo = self.key(&cc);
+            let key_hi = key_lo + (x_hi - x_lo) as u64;
             if !self.start.is_empty() {
                 let (a, b) = (
-                    self.start[key as usize] as usize,
-                    self.start[key as usize + 1] as usize,
+                    self.start[key_lo as usize] as usize,
+                    self.start[key_hi as usize + 1] as usize,
                 );
                 for &j in &self.members[a..b] {
                     f(j as usize);
                 }
             } else {
-                let start = self.entries.partition_point(|e| e.0 < key);
+                let start = self.entries.partition_point(|e| e.0 < key_lo);
                 for e in &self.entries[start..] {
-                    if e.0 != key {
+                    if e.0 > key_hi {
                         break;
                     }
                     f(e.1 as usize);
@@ -201,8 +218,8 @@ impl NeighborList {
     /// in particle order: the lists do not depend on the thread count.
     pub fn rebuild<const D: usize>(&mut self, x: &[[f64; D]], h: &[f64], n_query: usize) {
         let h_max = h.iter().cloned().fold(0.0f64, f64::max);
-        let cell = (SUPPORT * h_max).max(f64::MIN_POSITIVE);
-        let grid = CellGrid::new(x, cell);
+        let cell = (0.5 * SUPPORT * h_max).max(f64::MIN_POSITIVE);
+        let grid = CellGrid::with_reach(x, cell, 2);
         let nblocks = n_query.div_ceil(BLOCK);
         self.n = n_query;
         self.blocks.resize_with(nblocks, Vec::new);
@@ -219,9 +236,13 @@ impl NeighborList {
                     starts[i - first] = idx.len() as u32;
                     let xi = x[i];
                     let hi = h[i];
+                    // No pair is farther than this: most candidates are turned away on
+                    // the distance alone, before h_j is read.
+                    let reach = SUPPORT * 0.5 * (hi + h_max);
+                    let reach2 = reach * reach;
                     grid.for_each_candidate(&xi, |j| {
-                        if j != i {
-                            let r2 = dist2(&xi, &x[j]);
+                        let r2 = dist2(&xi, &x[j]);
+                        if r2 < reach2 && j != i {
                             let support = SUPPORT * 0.5 * (hi + h[j]);
                             if r2 < support * support {
                                 idx.push(j as u32);

@@ -1,9 +1,10 @@
 //! Pass 1: correction matrix, density rate, velocity gradient, XSPH.
 
 use super::{Rates, SphParams};
-use crate::math::{identity, invert, mat_vec, norm2, sub, Matrix};
+use crate::math::{identity, invert, norm2, sub, Matrix};
 use crate::neighbors::NeighborList;
 use crate::particles::Particles;
+use rayon::iter::Either;
 use rayon::prelude::*;
 
 /// One particle's pass-1 results.
@@ -39,69 +40,48 @@ pub fn kinematics<const D: usize>(
 ) {
     let n = rates.drho.len();
     let k = prm.kernel;
+    let gc = prm.gradient_correction;
+    // One loop over the neighbours: every result is linear in the kernel gradient, so the
+    // raw sums M = -sum V x_ij (x) g and A = sum V v_ij (x) g are gathered together and the
+    // correction is applied to A afterwards: grad v = -A L^T and
+    // d rho/dt = rho sum V v_ij . L g = -rho tr(grad v). (Applying L pair by pair needs M
+    // first, so a second loop over the neighbours.)
     let one = |i: usize| -> Kin<D> {
         let xi = p.x[i];
         let vi = p.v[i];
         let hi = p.h[i];
-        let neigh = nl.of(i);
-        let mut l = identity::<D>();
-        if prm.gradient_correction {
-            let mut m = [[0.0; D]; D];
-            for &j in neigh {
-                let j = j as usize;
-                let xij = sub(&xi, &p.x[j]);
-                let r = norm2(&xij).sqrt();
-                let g = k.gradient(&xij, r, 0.5 * (hi + p.h[j]));
-                let vol = p.mass[j] / p.rho[j];
-                for a in 0..D {
-                    for b in 0..D {
-                        m[a][b] -= vol * xij[a] * g[b];
-                    }
-                }
-            }
-            if let Some(inv) = invert(&m) {
-                for a in 0..D {
-                    for b in 0..D {
-                        l[a][b] = inv[b][a];
-                    }
-                }
-            }
-        }
-        let mut drho = 0.0;
-        let mut grad_v = [[0.0; D]; D];
+        let mut m = [[0.0; D]; D];
+        let mut a_sum = [[0.0; D]; D];
         let mut rho_sum = if prm.summation_density {
             p.mass[i] * k.w(0.0, hi)
         } else {
             0.0
         };
         let mut xsph_dv = [0.0; D];
-        for &j in neigh {
+        for &j in nl.of(i) {
             let j = j as usize;
             let xij = sub(&xi, &p.x[j]);
             let r = norm2(&xij).sqrt();
             let hij = 0.5 * (hi + p.h[j]);
             let (w, dw) = k.w_and_dw(r, hij);
-            let mut g = [0.0; D];
-            if r > 0.0 {
-                for a in 0..D {
-                    g[a] = dw / r * xij[a];
-                }
-            }
-            let g = if prm.gradient_correction {
-                mat_vec(&l, &g)
-            } else {
-                g
-            };
+            let f = if r > 0.0 { dw / r } else { 0.0 };
             let vij = sub(&vi, &p.v[j]);
             let vol = p.mass[j] / p.rho[j];
-            let mut vg = 0.0;
+            let vf = vol * f;
             for a in 0..D {
-                vg += vij[a] * g[a];
+                let va = vf * vij[a];
                 for b in 0..D {
-                    grad_v[a][b] -= vol * vij[a] * g[b];
+                    a_sum[a][b] += va * xij[b];
                 }
             }
-            drho += vol * vg;
+            if gc {
+                for a in 0..D {
+                    let xa = vf * xij[a];
+                    for b in 0..D {
+                        m[a][b] -= xa * xij[b];
+                    }
+                }
+            }
             if prm.summation_density {
                 rho_sum += p.mass[j] * w;
             }
@@ -112,28 +92,76 @@ pub fn kinematics<const D: usize>(
                 }
             }
         }
+        let mut l = identity::<D>();
+        if gc {
+            if let Some(inv) = invert(&m) {
+                for a in 0..D {
+                    for b in 0..D {
+                        l[a][b] = inv[b][a];
+                    }
+                }
+            }
+        }
+        let mut grad_v = [[0.0; D]; D];
+        for a in 0..D {
+            for b in 0..D {
+                grad_v[a][b] = if gc {
+                    let mut s = 0.0;
+                    for c in 0..D {
+                        s += a_sum[a][c] * l[b][c];
+                    }
+                    -s
+                } else {
+                    -a_sum[a][b]
+                };
+            }
+        }
+        let mut div = 0.0;
+        for a in 0..D {
+            div += grad_v[a][a];
+        }
         Kin {
             correction: l,
-            drho: p.rho[i] * drho,
+            drho: -p.rho[i] * div,
             rho_sum,
             grad_v,
             xsph_dv,
         }
     };
-    // Written in place (no per-step result buffer).
-    rates.correction[..n]
+    // Written in place (no per-step result buffer). The correction, summation density and
+    // XSPH buffers are empty when their option is off (memory: 104 B per particle in 3D).
+    let keep_l = gc && rates.correction.len() >= n;
+    rates.drho[..n]
         .par_iter_mut()
-        .zip(rates.drho[..n].par_iter_mut())
-        .zip(rates.rho_sum[..n].par_iter_mut())
         .zip(rates.grad_v[..n].par_iter_mut())
-        .zip(rates.xsph_dv[..n].par_iter_mut())
+        .zip(optional(&mut rates.correction, n))
+        .zip(optional(&mut rates.rho_sum, n))
+        .zip(optional(&mut rates.xsph_dv, n))
         .enumerate()
-        .for_each(|(i, ((((c, d), rs), g), x))| {
+        .for_each(|(i, ((((d, g), c), rs), x))| {
             let r = one(i);
-            *c = r.correction;
             *d = r.drho;
-            *rs = r.rho_sum;
             *g = r.grad_v;
-            *x = r.xsph_dv;
+            if keep_l {
+                if let Some(c) = c {
+                    *c = r.correction;
+                }
+            }
+            if let Some(rs) = rs {
+                *rs = r.rho_sum;
+            }
+            if let Some(x) = x {
+                *x = r.xsph_dv;
+            }
         });
+}
+
+/// The first n entries of `v` one by one, or n times None when `v` is empty (an option
+/// that is off keeps no buffer).
+fn optional<T: Send>(v: &mut [T], n: usize) -> impl IndexedParallelIterator<Item = Option<&mut T>> {
+    if v.len() >= n {
+        Either::Left(v[..n].par_iter_mut().map(Some))
+    } else {
+        Either::Right(rayon::iter::repeat_n((), n).map(|_| None))
+    }
 }

@@ -7,6 +7,9 @@ use crate::neighbors::NeighborList;
 use crate::particles::Particles;
 use rayon::prelude::*;
 
+/// Neighbours per chunk of the pair loop (see `momentum_energy`).
+pub(crate) const CHUNK: usize = 64;
+
 /// For every owned particle i:
 ///
 ///   d v_i/dt = -sum_j m_j ((p_i + p_j)/(rho_i rho_j) + Pi_ij) G_ij
@@ -53,90 +56,103 @@ pub fn momentum_energy<const D: usize>(
         let mut de = 0.0;
         let mut max_mu = 0.0f64;
         let sig_i = stress_block::<D>(p.pressure[i], &p.stress_dev[i]);
-        for &j in nl.of(i) {
-            let j = j as usize;
-            let mut acc = [0.0; D];
-            let xij = sub(&xi, &p.x[j]);
-            let r2 = norm2(&xij);
-            let r = r2.sqrt();
-            let hij = 0.5 * (hi + p.h[j]);
-            let w_of = |r: f64| k.w(r, hij);
-            let mut g = k.gradient(&xij, r, hij);
-            if prm.gradient_correction {
-                let (li, lj) = (&corr[i], &corr[j]);
-                let mut gc = [0.0; D];
-                for a in 0..D {
-                    let mut s = 0.0;
-                    for b in 0..D {
-                        s += 0.5 * (li[a][b] + lj[a][b]) * g[b];
+        let mut fbuf = [0.0f64; CHUNK];
+        for chunk in nl.of(i).chunks(CHUNK) {
+            // First the kernel factor of every pair of the chunk: a short loop of independent
+            // iterations (sqrt, two divisions), so their latencies overlap instead of
+            // stalling the long pair body below.
+            for (fk, &j) in fbuf.iter_mut().zip(chunk) {
+                let j = j as usize;
+                let r = norm2(&sub(&xi, &p.x[j])).sqrt();
+                *fk = k.grad_over_r(r, 1.0 / (0.5 * (hi + p.h[j])));
+            }
+            for (&f, &j) in fbuf.iter().zip(chunk) {
+                let j = j as usize;
+                let mut acc = [0.0; D];
+                let xij = sub(&xi, &p.x[j]);
+                let r2 = norm2(&xij);
+                let r = r2.sqrt();
+                let hij = 0.5 * (hi + p.h[j]);
+                let w_of = |r: f64| k.w(r, hij);
+                let mut g: [f64; D] = std::array::from_fn(|a| f * xij[a]);
+                if prm.gradient_correction {
+                    let (li, lj) = (&corr[i], &corr[j]);
+                    let mut gc = [0.0; D];
+                    for a in 0..D {
+                        let mut s = 0.0;
+                        for b in 0..D {
+                            s += 0.5 * (li[a][b] + lj[a][b]) * g[b];
+                        }
+                        gc[a] = s;
                     }
-                    gc[a] = s;
+                    g = gc;
                 }
-                g = gc;
-            }
-            let vij = sub(&vi, &p.v[j]);
-            let vx = dot(&vij, &xij);
-            // With the viscosity switch the pair uses the mean of the two alphas, and
-            // beta scaled with it.
-            let (alpha, beta) = if switched {
-                let a = 0.5 * (p.av_alpha[i] + p.av_alpha[j]);
-                (a, visc.beta * a * inv_alpha_max)
-            } else {
-                (visc.alpha, visc.beta)
-            };
-            let (pi, mu) = pi_ij(
-                vx,
-                r2,
-                hij,
-                0.5 * (p.sound_speed[i] + p.sound_speed[j]),
-                0.5 * (p.rho[i] + p.rho[j]),
-                alpha,
-                beta,
-                visc.eta,
-            );
-            max_mu = max_mu.max(-mu);
-            if let Some((_, n_exp)) = prm.artificial_stress {
-                let dp = hij / prm.h_factor;
-                let f = (w_of(r) / k.w(dp, hij)).powf(n_exp);
-                let (ri, rj) = (&art[i], &art[j]);
-                for a in 0..D {
-                    let mut t = 0.0;
-                    for b in 0..D {
-                        t += (ri[a][b] + rj[a][b]) * g[b];
+                let vij = sub(&vi, &p.v[j]);
+                let vx = dot(&vij, &xij);
+                // With the viscosity switch the pair uses the mean of the two alphas, and
+                // beta scaled with it.
+                let (alpha, beta) = if switched {
+                    let a = 0.5 * (p.av_alpha[i] + p.av_alpha[j]);
+                    (a, visc.beta * a * inv_alpha_max)
+                } else {
+                    (visc.alpha, visc.beta)
+                };
+                let (pi, mu) = pi_ij(
+                    vx,
+                    r2,
+                    hij,
+                    0.5 * (p.sound_speed[i] + p.sound_speed[j]),
+                    0.5 * (p.rho[i] + p.rho[j]),
+                    alpha,
+                    beta,
+                    visc.eta,
+                );
+                max_mu = max_mu.max(-mu);
+                if let Some((_, n_exp)) = prm.artificial_stress {
+                    let dp = hij / prm.h_factor;
+                    let f = (w_of(r) / k.w(dp, hij)).powf(n_exp);
+                    let (ri, rj) = (&art[i], &art[j]);
+                    for a in 0..D {
+                        let mut t = 0.0;
+                        for b in 0..D {
+                            t += (ri[a][b] + rj[a][b]) * g[b];
+                        }
+                        acc[a] += p.mass[j] * f * t;
                     }
-                    acc[a] += p.mass[j] * f * t;
                 }
-            }
-            if prm.strength {
-                // Full stress sigma = -p I + S (tension positive):
-                //   a_i^a += m_j (sigma_i^ab + sigma_j^ab)/(rho_i rho_j) G^b - m_j Pi G^a
-                //   de_i  += -m_j sigma_i^ab v_ij^a G^b/(rho_i rho_j) + m_j Pi/2 v_ij . G
-                let w = p.mass[j] / (p.rho[i] * p.rho[j]);
-                let sj = stress_block::<D>(p.pressure[j], &p.stress_dev[j]);
-                let mut work = 0.0;
-                for a in 0..D {
-                    let mut t = 0.0;
-                    for b in 0..D {
-                        t += (sig_i[a][b] + sj[a][b]) * g[b];
-                        work += sig_i[a][b] * vij[a] * g[b];
+                if prm.strength {
+                    // Full stress sigma = -p I + S (tension positive):
+                    //   a_i^a += m_j (sigma_i^ab + sigma_j^ab)/(rho_i rho_j) G^b - m_j Pi G^a
+                    //   de_i  += -m_j sigma_i^ab v_ij^a G^b/(rho_i rho_j) + m_j Pi/2 v_ij . G
+                    let w = p.mass[j] / (p.rho[i] * p.rho[j]);
+                    let sj = stress_block::<D>(p.pressure[j], &p.stress_dev[j]);
+                    let mut work = 0.0;
+                    for a in 0..D {
+                        let mut t = 0.0;
+                        for b in 0..D {
+                            t += (sig_i[a][b] + sj[a][b]) * g[b];
+                            work += sig_i[a][b] * vij[a] * g[b];
+                        }
+                        acc[a] += w * t - p.mass[j] * pi * g[a];
                     }
-                    acc[a] += w * t - p.mass[j] * pi * g[a];
+                    de += -w * work + 0.5 * p.mass[j] * pi * dot(&vij, &g);
+                } else {
+                    let f =
+                        p.mass[j] * ((p.pressure[i] + p.pressure[j]) / (p.rho[i] * p.rho[j]) + pi);
+                    for a in 0..D {
+                        acc[a] -= f * g[a];
+                    }
+                    de += p.mass[j]
+                        * (p.pressure[i] / (p.rho[i] * p.rho[j]) + 0.5 * pi)
+                        * dot(&vij, &g);
                 }
-                de += -w * work + 0.5 * p.mass[j] * pi * dot(&vij, &g);
-            } else {
-                let f = p.mass[j] * ((p.pressure[i] + p.pressure[j]) / (p.rho[i] * p.rho[j]) + pi);
                 for a in 0..D {
-                    acc[a] -= f * g[a];
+                    acc_total[a] += acc[a];
                 }
-                de +=
-                    p.mass[j] * (p.pressure[i] / (p.rho[i] * p.rho[j]) + 0.5 * pi) * dot(&vij, &g);
-            }
-            for a in 0..D {
-                acc_total[a] += acc[a];
-            }
-            if j >= split {
-                for a in 0..D {
-                    acc_wall[a] += acc[a];
+                if j >= split {
+                    for a in 0..D {
+                        acc_wall[a] += acc[a];
+                    }
                 }
             }
         }

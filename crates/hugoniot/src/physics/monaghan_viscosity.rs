@@ -17,10 +17,10 @@ pub fn pi_ij(
     beta: f64,
     eta: f64,
 ) -> (f64, f64) {
-    if vx >= 0.0 {
-        return (0.0, 0.0);
-    }
-    let mu = h_bar * vx / (r2 + eta * eta * h_bar * h_bar);
+    // Branch-free: whether a pair approaches is close to a coin toss in a pair loop, and a
+    // mispredicted branch costs more than the division it would skip. mu = 0 (so Pi = 0)
+    // for a receding pair.
+    let mu = h_bar * vx.min(0.0) / (r2 + eta * eta * h_bar * h_bar);
     ((-alpha * c_bar * mu + beta * mu * mu) / rho_bar, mu)
 }
 
