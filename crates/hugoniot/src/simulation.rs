@@ -179,6 +179,7 @@ impl<const D: usize> Simulation<D> {
             c.val(&mut s.force_normal_full);
             c.vec(&mut s.cells);
             c.usize(&mut s.contacts);
+            c.val(&mut s.centre_viscous);
         }
         c.nested(&mut self.wall_impulse);
         c.val(&mut self.contact_work);
@@ -361,6 +362,7 @@ impl<const D: usize> Simulation<D> {
                 &self.symmetry,
                 &self.contact_speed,
                 &self.rates.acc_wall,
+                &self.rates.acc_wall_av,
                 &mut self.rates.acc,
                 &mut self.contact_acc,
                 &mut self.contact_stiffness,
@@ -515,22 +517,30 @@ impl<const D: usize> Simulation<D> {
     }
 
     fn save_strength(&mut self) {
+        // In place and in parallel: the buffers are reused, so the step neither allocates
+        // here nor holds two velocity-gradient copies at its peak.
         let p = &self.particles;
         let sv = &mut self.saved;
-        sv.stress_dev.clone_from(&p.stress_dev);
-        sv.plastic_strain.clone_from(&p.plastic_strain);
-        sv.plastic_strain_rate.clone_from(&p.plastic_strain_rate);
-        sv.temperature.clone_from(&p.temperature);
-        sv.grad_v = self.rates.grad_v.iter().map(pad3).collect();
+        par_copy(&mut sv.stress_dev, &p.stress_dev);
+        par_copy(&mut sv.plastic_strain, &p.plastic_strain);
+        par_copy(&mut sv.plastic_strain_rate, &p.plastic_strain_rate);
+        par_copy(&mut sv.temperature, &p.temperature);
+        let g = &self.rates.grad_v;
+        sv.grad_v.resize(g.len(), [[0.0; 3]; 3]);
+        sv.grad_v.truncate(g.len());
+        sv.grad_v
+            .par_iter_mut()
+            .zip(g.par_iter())
+            .for_each(|(s, g)| *s = pad3(g));
     }
 
     fn restore_strength(&mut self) {
         let p = &mut self.particles;
         let sv = &self.saved;
-        p.stress_dev.clone_from(&sv.stress_dev);
-        p.plastic_strain.clone_from(&sv.plastic_strain);
-        p.plastic_strain_rate.clone_from(&sv.plastic_strain_rate);
-        p.temperature.clone_from(&sv.temperature);
+        par_copy(&mut p.stress_dev, &sv.stress_dev);
+        par_copy(&mut p.plastic_strain, &sv.plastic_strain);
+        par_copy(&mut p.plastic_strain_rate, &sv.plastic_strain_rate);
+        par_copy(&mut p.temperature, &sv.temperature);
     }
 
     /// Advance the deviatoric stress, plastic strain and temperature of every particle by
@@ -689,6 +699,15 @@ struct SavedStrength {
     plastic_strain_rate: Vec<f64>,
     temperature: Vec<f64>,
     grad_v: Vec<[[f64; 3]; 3]>,
+}
+
+/// `dst` becomes a copy of `src`, in parallel blocks (reusing `dst`'s buffer).
+fn par_copy<T: Copy + Send + Sync + Default>(dst: &mut Vec<T>, src: &[T]) {
+    dst.resize(src.len(), T::default());
+    dst.truncate(src.len());
+    dst.par_chunks_mut(1 << 14)
+        .zip(src.par_chunks(1 << 14))
+        .for_each(|(d, s)| d.copy_from_slice(s));
 }
 
 /// A D x D velocity gradient as 3x3 (zero outside the first D rows and columns: uniaxial

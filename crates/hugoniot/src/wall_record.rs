@@ -44,6 +44,8 @@ struct WallRecord {
     map_rows: Vec<Vec<f64>>,
     t: Vec<f64>,
     centre: Vec<f64>,
+    /// The artificial-viscosity part of `centre`, Pa.
+    centre_viscous: Vec<f64>,
     projectile: Option<Projectile>,
     /// [T/3, 2T/3].
     window: Option<(f64, f64)>,
@@ -89,6 +91,7 @@ impl WallRecorder {
                 "impulse_normal_Ns",
                 "centre_pressure_Pa",
                 "contacts",
+                "centre_viscous_pressure_Pa",
             ]
             .iter()
             .map(|s| s.to_string())
@@ -111,6 +114,7 @@ impl WallRecorder {
                 map_rows: Vec::new(),
                 t: Vec::new(),
                 centre: Vec::new(),
+                centre_viscous: Vec::new(),
                 projectile,
                 window,
                 window_sum: vec![0.0; wall.gauge.len()],
@@ -130,6 +134,7 @@ impl WallRecorder {
             c.nested(&mut rec.map_rows);
             c.vec(&mut rec.t);
             c.vec(&mut rec.centre);
+            c.vec(&mut rec.centre_viscous);
             c.vec(&mut rec.window_sum);
             c.val(&mut rec.window_time);
             let mut has = rec.last.is_some() as u8;
@@ -173,9 +178,11 @@ impl WallRecorder {
                 impulse,
                 centre,
                 s.contacts as f64,
+                s.centre_viscous,
             ])?;
             rec.t.push(sim.time);
             rec.centre.push(centre);
+            rec.centre_viscous.push(s.centre_viscous);
             if let (Some((a, b)), Some((t0, c0))) = (rec.window, rec.last.as_ref()) {
                 // The part of [t0, t] inside the window, with the trapezoid of the two ends.
                 let (lo, hi) = (t0.max(a), sim.time.min(b));
@@ -274,6 +281,10 @@ impl WallRecorder {
             if let Some((a, b)) = rec.window {
                 if let Some(mean) = wall_gauge::window_mean(&rec.t, &rec.centre, a, b) {
                     metrics.insert(key("steady_pressure"), mean);
+                    if let Some(v) = wall_gauge::window_mean(&rec.t, &rec.centre_viscous, a, b) {
+                        // How much of it is the artificial viscosity of the wall pairs.
+                        metrics.insert(key("steady_pressure_viscous"), v);
+                    }
                     metrics.insert(key("steady_window_start"), a);
                     metrics.insert(key("steady_window_end"), b);
                     if rec.window_time > 0.0 {

@@ -233,6 +233,47 @@ directory = "unused"
     )
 }
 
+/// The gauge reports the part of a mirror wall's contact pressure that is the artificial
+/// viscosity of the particle-image pairs: at first contact the particles are stopped by it
+/// as much as by their pressure; once the shocked bar rests on the wall it is gone.
+#[test]
+fn the_gauge_separates_the_viscous_part_of_a_mirror_wall() {
+    let p_h = 1040.0 * (1570.0 + 1.77 * 100.0) * 100.0;
+    let dir = tempfile::tempdir().unwrap();
+    let text = bar_1d(4e-5, 6e-6).replace(
+        "normal = [1.0]\n",
+        "normal = [1.0]\ncontact = { model = \"mirror\" }\n",
+    );
+    run_in(&text, dir.path());
+    let csv = std::fs::read_to_string(dir.path().join("walls/wall.csv")).unwrap();
+    let total = column(&csv, "centre_pressure_Pa");
+    let viscous = column(&csv, "centre_viscous_pressure_Pa");
+    let first = total.iter().position(|p| *p > 0.0).unwrap();
+    println!(
+        "first contact: {:.3e} Pa of which viscous {:.3e}; end: {:.4e} of which viscous {:.2e}",
+        total[first],
+        viscous[first],
+        total.last().unwrap(),
+        viscous.last().unwrap()
+    );
+    assert!(
+        viscous[first] > 0.1 * total[first] && viscous[first] <= total[first],
+        "first contact: {} of {}",
+        viscous[first],
+        total[first]
+    );
+    assert!(
+        (total.last().unwrap() / p_h - 1.0).abs() < 2e-3,
+        "wall {}",
+        total.last().unwrap()
+    );
+    assert!(
+        viscous.last().unwrap().abs() < 1e-3 * p_h,
+        "viscous part at rest {}",
+        viscous.last().unwrap()
+    );
+}
+
 fn column(csv: &str, name: &str) -> Vec<f64> {
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();

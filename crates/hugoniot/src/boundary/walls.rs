@@ -120,6 +120,9 @@ pub struct WallSample {
     pub cells: Vec<f64>,
     /// Particles in contact.
     pub contacts: usize,
+    /// The part of the centre cell's pressure that is the artificial viscosity between
+    /// the particles and their mirror images, Pa (mirror walls; 0 for the others).
+    pub centre_viscous: f64,
 }
 
 impl<const D: usize> Wall<D> {
@@ -260,6 +263,7 @@ pub fn apply_walls<const D: usize>(
     symmetry: &Symmetry<D>,
     contact_speed: &[f64],
     mirror_acc: &[Vector<D>],
+    mirror_acc_av: &[Vector<D>],
     acc: &mut [Vector<D>],
     contact_acc: &mut Vec<Vector<D>>,
     contact_stiffness: &mut Vec<f64>,
@@ -300,17 +304,25 @@ pub fn apply_walls<const D: usize>(
             }
             contact_stiffness[i] = contact_stiffness[i].max(wall.stiffness);
             s.force_normal += fn_;
+            let fn_av = match mirror_acc_av.get(i) {
+                Some(a) if wall.model == ContactModel::Mirror => p.mass[i] * dot(a, &wall.normal),
+                _ => 0.0,
+            };
             for x in symmetry.images(&p.x[i]) {
                 s.force_normal_full += fn_;
                 let (u, w) = wall.in_plane(&x);
                 if let Some(c) = wall.gauge.cell_of(u, w) {
                     s.cells[c] += fn_;
+                    if c == wall.gauge.centre() {
+                        s.centre_viscous += fn_av;
+                    }
                 }
             }
         }
         for c in s.cells.iter_mut() {
             *c /= wall.gauge.area;
         }
+        s.centre_viscous /= wall.gauge.area;
         samples.push(s);
     }
     samples

@@ -1,5 +1,6 @@
 //! Pass 1: correction matrix, density rate, velocity gradient, XSPH.
 
+use super::momentum_energy::CHUNK;
 use super::{Rates, SphParams};
 use crate::math::{identity, invert, norm2, sub, Matrix};
 use crate::neighbors::NeighborList;
@@ -58,37 +59,45 @@ pub fn kinematics<const D: usize>(
             0.0
         };
         let mut xsph_dv = [0.0; D];
-        for &j in nl.of(i) {
-            let j = j as usize;
-            let xij = sub(&xi, &p.x[j]);
-            let r = norm2(&xij).sqrt();
-            let hij = 0.5 * (hi + p.h[j]);
-            let (w, dw) = k.w_and_dw(r, hij);
-            let f = if r > 0.0 { dw / r } else { 0.0 };
-            let vij = sub(&vi, &p.v[j]);
-            let vol = p.mass[j] / p.rho[j];
-            let vf = vol * f;
-            for a in 0..D {
-                let va = vf * vij[a];
-                for b in 0..D {
-                    a_sum[a][b] += va * xij[b];
-                }
+        let mut wbuf = [0.0f64; CHUNK];
+        let mut vfbuf = [0.0f64; CHUNK];
+        for chunk in nl.of(i).chunks(CHUNK) {
+            // The kernel and its gradient factor for the whole chunk first: independent
+            // iterations whose square roots and divisions overlap (see pass 2).
+            for ((wk, vfk), &j) in wbuf.iter_mut().zip(vfbuf.iter_mut()).zip(chunk) {
+                let j = j as usize;
+                let r = norm2(&sub(&xi, &p.x[j])).sqrt();
+                let (w, dw) = k.w_and_dw(r, 0.5 * (hi + p.h[j]));
+                let f = if r > 0.0 { dw / r } else { 0.0 };
+                *wk = w;
+                *vfk = p.mass[j] / p.rho[j] * f;
             }
-            if gc {
+            for ((&w, &vf), &j) in wbuf.iter().zip(&vfbuf).zip(chunk) {
+                let j = j as usize;
+                let xij = sub(&xi, &p.x[j]);
+                let vij = sub(&vi, &p.v[j]);
                 for a in 0..D {
-                    let xa = vf * xij[a];
+                    let va = vf * vij[a];
                     for b in 0..D {
-                        m[a][b] -= xa * xij[b];
+                        a_sum[a][b] += va * xij[b];
                     }
                 }
-            }
-            if prm.summation_density {
-                rho_sum += p.mass[j] * w;
-            }
-            if prm.xsph != 0.0 {
-                let f = prm.xsph * p.mass[j] / (0.5 * (p.rho[i] + p.rho[j])) * w;
-                for a in 0..D {
-                    xsph_dv[a] -= f * vij[a];
+                if gc {
+                    for a in 0..D {
+                        let xa = vf * xij[a];
+                        for b in 0..D {
+                            m[a][b] -= xa * xij[b];
+                        }
+                    }
+                }
+                if prm.summation_density {
+                    rho_sum += p.mass[j] * w;
+                }
+                if prm.xsph != 0.0 {
+                    let f = prm.xsph * p.mass[j] / (0.5 * (p.rho[i] + p.rho[j])) * w;
+                    for a in 0..D {
+                        xsph_dv[a] -= f * vij[a];
+                    }
                 }
             }
         }

@@ -59,6 +59,9 @@ pub struct Rates<const D: usize> {
     /// The part of `acc` that the mirror-wall ghosts exert (the wall's contact force per
     /// unit mass), m/s^2; filled when `wall_ghost_start` is set.
     pub acc_wall: Vec<Vector<D>>,
+    /// The artificial-viscosity part of `acc_wall`, m/s^2 (the gauge reports how much of
+    /// the contact pressure is numerical viscosity).
+    pub acc_wall_av: Vec<Vector<D>>,
 }
 
 impl<const D: usize> Rates<D> {
@@ -77,6 +80,7 @@ impl<const D: usize> Rates<D> {
         c.vec(&mut self.art_stress);
         c.usize(&mut self.wall_ghost_start);
         c.vec(&mut self.acc_wall);
+        c.vec(&mut self.acc_wall_av);
     }
 
     pub fn new(n: usize) -> Self {
@@ -92,6 +96,7 @@ impl<const D: usize> Rates<D> {
             art_stress: Vec::new(),
             wall_ghost_start: usize::MAX,
             acc_wall: Vec::new(),
+            acc_wall_av: Vec::new(),
         }
     }
 }

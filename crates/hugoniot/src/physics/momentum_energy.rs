@@ -47,12 +47,13 @@ pub fn momentum_energy<const D: usize>(
     } else {
         0.0
     };
-    let one = |i: usize| -> ([f64; D], f64, f64, [f64; D]) {
+    let one = |i: usize| -> ([f64; D], f64, f64, [f64; D], [f64; D]) {
         let xi = p.x[i];
         let vi = p.v[i];
         let hi = p.h[i];
         let mut acc_total = [0.0; D];
         let mut acc_wall = [0.0; D];
+        let mut acc_wall_av = [0.0; D];
         let mut de = 0.0;
         let mut max_mu = 0.0f64;
         let sig_i = stress_block::<D>(p.pressure[i], &p.stress_dev[i]);
@@ -152,24 +153,27 @@ pub fn momentum_energy<const D: usize>(
                 if j >= split {
                     for a in 0..D {
                         acc_wall[a] += acc[a];
+                        acc_wall_av[a] -= p.mass[j] * pi * g[a];
                     }
                 }
             }
         }
-        (acc_total, de, max_mu, acc_wall)
+        (acc_total, de, max_mu, acc_wall, acc_wall_av)
     };
     // Written in place (no per-step result buffer).
     let walls = split != usize::MAX;
     if walls {
         rates.acc_wall.resize(n, [0.0; D]);
+        rates.acc_wall_av.resize(n, [0.0; D]);
         rates.acc[..n]
             .par_iter_mut()
             .zip(rates.de[..n].par_iter_mut())
             .zip(rates.max_mu[..n].par_iter_mut())
             .zip(rates.acc_wall[..n].par_iter_mut())
+            .zip(rates.acc_wall_av[..n].par_iter_mut())
             .enumerate()
-            .for_each(|(i, (((a, de), mu), aw))| {
-                (*a, *de, *mu, *aw) = one(i);
+            .for_each(|(i, ((((a, de), mu), aw), av))| {
+                (*a, *de, *mu, *aw, *av) = one(i);
             });
     } else {
         rates.acc[..n]
