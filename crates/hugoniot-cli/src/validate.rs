@@ -747,6 +747,28 @@ fn v5(full: bool, dir: &Path, rows: &mut Vec<Row>) -> Result<()> {
             check: Check::Relative(0.05),
             seed: Some(5.1),
         });
+        // The part of that reading that is the artificial viscosity between the particles
+        // and their wall images (numerical, O(h)), and what is left: the pressure force.
+        if let Some(v) = ss.metrics.get("wall.wall.steady_pressure_viscous") {
+            rows.push(Row {
+                case: "V5",
+                quantity: "steady state: of which artificial viscosity of the wall pairs".into(),
+                unit: "MPa",
+                computed: v / 1e6,
+                reference: None,
+                check: Check::Info,
+                seed: None,
+            });
+            rows.push(Row {
+                case: "V5",
+                quantity: "steady state: centre cell less that viscous part".into(),
+                unit: "MPa",
+                computed: (steady - v) / 1e6,
+                reference: Some(0.5 * 1040.0 * 100.0 * 100.0 / 1e6),
+                check: Check::Info,
+                seed: Some(5.1),
+            });
+        }
     } else {
         eprintln!(
             "V5: the steady-state case (80 000 particles, about 35 minutes) runs with --full"

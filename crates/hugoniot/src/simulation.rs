@@ -251,13 +251,18 @@ impl<const D: usize> Simulation<D> {
         let mats = &self.materials;
         let [lo, hi] = self.h_limits;
         let p = &mut self.particles;
-        let inv_d = 1.0 / D as f64;
+        // (rho0/rho)^(1/D) by sqrt and cbrt rather than the costlier powf.
+        let root = |x: f64| match D {
+            1 => x,
+            2 => x.sqrt(),
+            _ => x.cbrt(),
+        };
         p.h.par_iter_mut()
             .zip(p.h0.par_iter())
             .zip(p.rho.par_iter())
             .zip(p.material.par_iter())
             .for_each(|(((h, &h0), &rho), &m)| {
-                let ratio = (mats[m as usize].density / rho).powf(inv_d);
+                let ratio = root(mats[m as usize].density / rho);
                 *h = h0 * ratio.clamp(lo, hi);
             });
     }

@@ -105,7 +105,9 @@ impl<const D: usize> CellGrid<D> {
     fn coords(&self, p: &[f64; D]) -> [i64; D] {
         let mut c = [0i64; D];
         for k in 0..D {
-            let v = ((p[k] - self.origin[k]) / self.cell).floor();
+            // Truncation is the floor for v >= 0 (and `floor` is a library call without
+            // SSE4.1); NaN and below-zero go to cell 0.
+            let v = (p[k] - self.origin[k]) / self.cell;
             c[k] = (v.max(0.0) as i64).min(self.dims[k] as i64 - 1);
         }
         c
