@@ -95,6 +95,17 @@ if [[ $bench -eq 1 ]]; then
     fi
 fi
 
+# Our matched bar: run_ours 2d|3d END_TIME, on each core count.
+run_ours() {
+    local dim=$1 tf=$2
+    sed "s/^end = .*/end = $tf/; s/^output_every = .*/output_every = $tf/" "$here/taylor_bar_$dim.toml" > "$work/taylor_bar_$dim.toml"
+    for n in $cores; do
+        step="hugoniot run taylor_bar_$dim.toml --threads $n"
+        say "$step"
+        "$hug" run "$work/taylor_bar_$dim.toml" --output "$work/ours_${dim}_$n" --quiet --threads "$n" --force
+    done
+}
+
 # --- (a) 2D: PySPH taylor_bar vs bench/peers/taylor_bar_2d.toml -------------------------------
 dt2d=1e-9
 tf2d="$("$py" -c "print(repr($steps2d * $dt2d))")"
@@ -122,12 +133,7 @@ for n in $cores; do
     fi
 done
 cd "$root"
-sed "s/^end = .*/end = $tf2d/; s/^output_every = .*/output_every = $tf2d/" "$here/taylor_bar_2d.toml" > "$work/taylor_bar_2d.toml"
-for n in $cores; do
-    step="hugoniot run taylor_bar_2d.toml --threads $n"
-    say "$step"
-    "$hug" run "$work/taylor_bar_2d.toml" --output "$work/ours_2d_$n" --quiet --threads "$n" --force
-done
+run_ours 2d "$tf2d"
 
 # --- (b) 3D: LAMMPS smd/tlsph vs bench/peers/taylor_bar_3d.toml -------------------------------
 dt3d=1e-8
@@ -146,12 +152,7 @@ for n in $cores; do
     fi
 done
 cd "$root"
-sed "s/^end = .*/end = $tf3d/; s/^output_every = .*/output_every = $tf3d/" "$here/taylor_bar_3d.toml" > "$work/taylor_bar_3d.toml"
-for n in $cores; do
-    step="hugoniot run taylor_bar_3d.toml --threads $n"
-    say "$step"
-    "$hug" run "$work/taylor_bar_3d.toml" --output "$work/ours_3d_$n" --quiet --threads "$n" --force
-done
+run_ours 3d "$tf3d"
 
 # --- the table ------------------------------------------------------------------------------
 step="report"

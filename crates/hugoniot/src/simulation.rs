@@ -104,17 +104,7 @@ impl<const D: usize> Simulation<D> {
             artificial_stress: sc.sph.artificial_stress.map(|a| (a.epsilon, a.n)),
             h_factor: sc.sph.h_factor,
         };
-        let mut rates = Rates::new(n);
-        // Buffers of options that are off are not kept.
-        if !params.gradient_correction {
-            rates.correction = Vec::new();
-        }
-        if !params.summation_density {
-            rates.rho_sum = Vec::new();
-        }
-        if params.xsph == 0.0 {
-            rates.xsph_dv = Vec::new();
-        }
+        let rates = Rates::new(n, &params);
         let mut sim = Simulation {
             particles,
             rates,
@@ -532,7 +522,6 @@ impl<const D: usize> Simulation<D> {
         par_copy(&mut sv.temperature, &p.temperature);
         let g = &self.rates.grad_v;
         sv.grad_v.resize(g.len(), [[0.0; 3]; 3]);
-        sv.grad_v.truncate(g.len());
         sv.grad_v
             .par_iter_mut()
             .zip(g.par_iter())
@@ -709,7 +698,6 @@ struct SavedStrength {
 /// `dst` becomes a copy of `src`, in parallel blocks (reusing `dst`'s buffer).
 fn par_copy<T: Copy + Send + Sync + Default>(dst: &mut Vec<T>, src: &[T]) {
     dst.resize(src.len(), T::default());
-    dst.truncate(src.len());
     dst.par_chunks_mut(1 << 14)
         .zip(src.par_chunks(1 << 14))
         .for_each(|(d, s)| d.copy_from_slice(s));

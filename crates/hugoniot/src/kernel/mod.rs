@@ -137,16 +137,11 @@ impl Kernel {
         }
     }
 
+    /// grad_i W(x_ij, h): `grad_over_r` times x_ij (0 at r = 0).
     #[inline(always)]
     pub fn gradient<const D: usize>(&self, x_ij: &[f64; D], r: f64, h: f64) -> [f64; D] {
-        let mut g = [0.0; D];
-        if r > 0.0 {
-            let f = self.dw_dr(r, h) / r;
-            for k in 0..D {
-                g[k] = f * x_ij[k];
-            }
-        }
-        g
+        let f = self.grad_over_r(r, 1.0 / h);
+        std::array::from_fn(|k| f * x_ij[k])
     }
 }
 

@@ -137,9 +137,8 @@ pub fn kinematics<const D: usize>(
             xsph_dv,
         }
     };
-    // Written in place (no per-step result buffer). The correction, summation density and
+    // Written in place (no per-step result buffer); the correction, summation density and
     // XSPH buffers are empty when their option is off (memory: 104 B per particle in 3D).
-    let keep_l = gc && rates.correction.len() >= n;
     rates.drho[..n]
         .par_iter_mut()
         .zip(rates.grad_v[..n].par_iter_mut())
@@ -151,10 +150,8 @@ pub fn kinematics<const D: usize>(
             let r = one(i);
             *d = r.drho;
             *g = r.grad_v;
-            if keep_l {
-                if let Some(c) = c {
-                    *c = r.correction;
-                }
+            if let Some(c) = c {
+                *c = r.correction;
             }
             if let Some(rs) = rs {
                 *rs = r.rho_sum;

@@ -83,13 +83,16 @@ impl<const D: usize> Rates<D> {
         c.vec(&mut self.acc_wall_av);
     }
 
-    pub fn new(n: usize) -> Self {
+    /// Rates for n particles. The correction, summation-density and XSPH buffers are
+    /// empty when `prm` turns their option off (104 B per particle in 3D).
+    pub fn new(n: usize, prm: &SphParams) -> Self {
+        let len = |on: bool| if on { n } else { 0 };
         Rates {
-            correction: vec![crate::math::identity(); n],
+            correction: vec![crate::math::identity(); len(prm.gradient_correction)],
             drho: vec![0.0; n],
-            rho_sum: vec![0.0; n],
+            rho_sum: vec![0.0; len(prm.summation_density)],
             grad_v: vec![[[0.0; D]; D]; n],
-            xsph_dv: vec![[0.0; D]; n],
+            xsph_dv: vec![[0.0; D]; len(prm.xsph != 0.0)],
             acc: vec![[0.0; D]; n],
             de: vec![0.0; n],
             max_mu: vec![0.0; n],

@@ -72,7 +72,6 @@ pub fn momentum_energy<const D: usize>(
                 let mut acc = [0.0; D];
                 let xij = sub(&xi, &p.x[j]);
                 let r2 = norm2(&xij);
-                let r = r2.sqrt();
                 let hij = 0.5 * (hi + p.h[j]);
                 let w_of = |r: f64| k.w(r, hij);
                 let mut g: [f64; D] = std::array::from_fn(|a| f * xij[a]);
@@ -111,7 +110,7 @@ pub fn momentum_energy<const D: usize>(
                 max_mu = max_mu.max(-mu);
                 if let Some((_, n_exp)) = prm.artificial_stress {
                     let dp = hij / prm.h_factor;
-                    let f = (w_of(r) / k.w(dp, hij)).powf(n_exp);
+                    let f = (w_of(r2.sqrt()) / k.w(dp, hij)).powf(n_exp);
                     let (ri, rj) = (&art[i], &art[j]);
                     for a in 0..D {
                         let mut t = 0.0;
