@@ -50,7 +50,14 @@ impl Kernel {
     /// `if q < 1` is mispredicted often enough to cost more than the arithmetic.
     #[inline(always)]
     fn shape(&self, q: f64) -> (f64, f64) {
-        match self.kind {
+        Self::shape_of(self.kind, self.dim, q)
+    }
+
+    /// `shape` for a kind and dimension given apart, so that a loop over many pairs can
+    /// match them once outside (see `grad_over_r_lanes`).
+    #[inline(always)]
+    fn shape_of(kind: KernelKind, dim: i32, q: f64) -> (f64, f64) {
+        match kind {
             KernelKind::CubicSpline => {
                 // 1 - 1.5 q^2 + 0.75 q^3 = (2 - q)^3 / 4 - (1 - q)^3 on [0, 1], (2 - q)^3 / 4
                 // on [1, 2].
@@ -61,7 +68,7 @@ impl Kernel {
             }
             KernelKind::WendlandC2 => {
                 let t = (1.0 - 0.5 * q).max(0.0);
-                if self.dim == 1 {
+                if dim == 1 {
                     let t2 = t * t;
                     (
                         t2 * t * (1.0 + 1.5 * q),
@@ -74,7 +81,7 @@ impl Kernel {
             }
             KernelKind::WendlandC4 => {
                 let t = (1.0 - 0.5 * q).max(0.0);
-                if self.dim == 1 {
+                if dim == 1 {
                     let t4 = t * t * t * t;
                     let p = 1.0 + 2.5 * q + 2.0 * q * q;
                     (t4 * t * p, -2.5 * t4 * p + t4 * t * (2.5 + 4.0 * q))
@@ -134,6 +141,72 @@ impl Kernel {
             norm * self.shape(r * inv_h).1 / r
         } else {
             0.0
+        }
+    }
+
+    /// `grad_over_r` of many pairs: out[k] = grad_over_r(r[k], inv_h[k]), bit for bit, over
+    /// the shortest of the three slices. The kind and dimension are matched once, outside
+    /// the loop, so that the loop is straight arithmetic the compiler vectorises.
+    #[inline(always)]
+    pub fn grad_over_r_lanes(&self, r: &[f64], inv_h: &[f64], out: &mut [f64]) {
+        #[inline(always)]
+        fn run(kind: KernelKind, dim: i32, sigma: f64, r: &[f64], inv_h: &[f64], out: &mut [f64]) {
+            for ((o, &r), &ih) in out.iter_mut().zip(r).zip(inv_h) {
+                let norm = sigma * Kernel::pow(ih, dim + 1);
+                let g = norm * Kernel::shape_of(kind, dim, r * ih).1 / r;
+                *o = if r > 0.0 { g } else { 0.0 };
+            }
+        }
+        let s = self.sigma;
+        match (self.kind, self.dim) {
+            (KernelKind::CubicSpline, 1) => run(KernelKind::CubicSpline, 1, s, r, inv_h, out),
+            (KernelKind::CubicSpline, 2) => run(KernelKind::CubicSpline, 2, s, r, inv_h, out),
+            (KernelKind::CubicSpline, _) => run(KernelKind::CubicSpline, 3, s, r, inv_h, out),
+            (KernelKind::WendlandC2, 1) => run(KernelKind::WendlandC2, 1, s, r, inv_h, out),
+            (KernelKind::WendlandC2, 2) => run(KernelKind::WendlandC2, 2, s, r, inv_h, out),
+            (KernelKind::WendlandC2, _) => run(KernelKind::WendlandC2, 3, s, r, inv_h, out),
+            (KernelKind::WendlandC4, 1) => run(KernelKind::WendlandC4, 1, s, r, inv_h, out),
+            (KernelKind::WendlandC4, 2) => run(KernelKind::WendlandC4, 2, s, r, inv_h, out),
+            (KernelKind::WendlandC4, _) => run(KernelKind::WendlandC4, 3, s, r, inv_h, out),
+        }
+    }
+
+    /// W and (dW/dr)/r of many pairs, bit for bit `w_and_dw(r[k], h[k])` with the
+    /// gradient factor dW/dr / r (0 at r = 0), over the shortest of the slices; matched
+    /// once outside the loop like `grad_over_r_lanes`.
+    #[inline(always)]
+    pub fn w_and_grad_over_r_lanes(&self, r: &[f64], h: &[f64], w: &mut [f64], f: &mut [f64]) {
+        #[inline(always)]
+        #[allow(clippy::too_many_arguments)]
+        fn run(
+            kind: KernelKind,
+            dim: i32,
+            sigma: f64,
+            r: &[f64],
+            h: &[f64],
+            w: &mut [f64],
+            f: &mut [f64],
+        ) {
+            for (((wo, fo), &r), &h) in w.iter_mut().zip(f.iter_mut()).zip(r).zip(h) {
+                let inv_h = 1.0 / h;
+                let norm = sigma * Kernel::pow(inv_h, dim);
+                let (s, ds) = Kernel::shape_of(kind, dim, r * inv_h);
+                let dw = norm * inv_h * ds;
+                *wo = norm * s;
+                *fo = if r > 0.0 { dw / r } else { 0.0 };
+            }
+        }
+        let s = self.sigma;
+        match (self.kind, self.dim) {
+            (KernelKind::CubicSpline, 1) => run(KernelKind::CubicSpline, 1, s, r, h, w, f),
+            (KernelKind::CubicSpline, 2) => run(KernelKind::CubicSpline, 2, s, r, h, w, f),
+            (KernelKind::CubicSpline, _) => run(KernelKind::CubicSpline, 3, s, r, h, w, f),
+            (KernelKind::WendlandC2, 1) => run(KernelKind::WendlandC2, 1, s, r, h, w, f),
+            (KernelKind::WendlandC2, 2) => run(KernelKind::WendlandC2, 2, s, r, h, w, f),
+            (KernelKind::WendlandC2, _) => run(KernelKind::WendlandC2, 3, s, r, h, w, f),
+            (KernelKind::WendlandC4, 1) => run(KernelKind::WendlandC4, 1, s, r, h, w, f),
+            (KernelKind::WendlandC4, 2) => run(KernelKind::WendlandC4, 2, s, r, h, w, f),
+            (KernelKind::WendlandC4, _) => run(KernelKind::WendlandC4, 3, s, r, h, w, f),
         }
     }
 

@@ -127,6 +127,70 @@ impl<const D: usize> CellGrid<D> {
     /// of one row along the first axis have consecutive keys, so a row is one range.
     #[inline]
     pub fn for_each_candidate(&self, p: &[f64; D], mut f: impl FnMut(usize)) {
+        self.for_each_candidate_run(p, |run| {
+            for &j in run {
+                f(j as usize)
+            }
+        });
+    }
+
+    /// Whether the members are in one dense table (then `for_each_candidate_range` works).
+    pub fn is_dense(&self) -> bool {
+        !self.start.is_empty()
+    }
+
+    /// The particle indices cell by cell (dense table only).
+    pub fn members(&self) -> &[u32] {
+        &self.members
+    }
+
+    /// The key of the cell `p` is binned in.
+    #[inline]
+    pub fn cell_key(&self, p: &[f64; D]) -> u64 {
+        self.key(&self.coords(p))
+    }
+
+    /// Dense table only: the candidates of `p` as ranges of `members()`, one per row of
+    /// cells (the same for every point of one cell), into `out`.
+    pub fn candidate_ranges(&self, p: &[f64; D], out: &mut Vec<(usize, usize)>) {
+        out.clear();
+        let c = self.coords(p);
+        let r = self.reach;
+        let side = (2 * r + 1) as usize;
+        let rows = side.pow(D as u32 - 1);
+        let x_lo = (c[0] - r).max(0);
+        let x_hi = (c[0] + r).min(self.dims[0] as i64 - 1);
+        for n in 0..rows {
+            let mut cc = c;
+            let mut m = n;
+            let mut ok = true;
+            for k in 1..D {
+                cc[k] = c[k] + (m % side) as i64 - r;
+                m /= side;
+                if cc[k] < 0 || cc[k] >= self.dims[k] as i64 {
+                    ok = false;
+                }
+            }
+            if !ok {
+                continue;
+            }
+            cc[0] = x_lo;
+            let key_lo = self.key(&cc);
+            let key_hi = key_lo + (x_hi - x_lo) as u64;
+            let (lo, hi) = (
+                self.start[key_lo as usize] as usize,
+                self.start[key_hi as usize + 1] as usize,
+            );
+            if hi > lo {
+                out.push((lo, hi));
+            }
+        }
+    }
+
+    /// As `for_each_candidate`, a run of candidates at a time: one row of cells of the
+    /// dense table is one run; with sorted keys every candidate is a run of its own.
+    #[inline]
+    pub fn for_each_candidate_run(&self, p: &[f64; D], mut f: impl FnMut(&[u32])) {
         let c = self.coords(p);
         let r = self.reach;
         let side = (2 * r + 1) as usize;
@@ -156,16 +220,14 @@ impl<const D: usize> CellGrid<D> {
                     self.start[key_lo as usize] as usize,
                     self.start[key_hi as usize + 1] as usize,
                 );
-                for &j in &self.members[a..b] {
-                    f(j as usize);
-                }
+                f(&self.members[a..b]);
             } else {
                 let start = self.entries.partition_point(|e| e.0 < key_lo);
                 for e in &self.entries[start..] {
                     if e.0 > key_hi {
                         break;
                     }
-                    f(e.1 as usize);
+                    f(&[e.1]);
                 }
             }
         }
@@ -180,11 +242,21 @@ const BLOCK: usize = 512;
 /// its block and ends where the next entry says (each block has one closing entry). A
 /// rebuild reuses every buffer, so the step loop does not allocate here once the lists
 /// have grown to their size.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default)]
 pub struct NeighborList {
+    /// Scratch: positions and h in cell order (see `rebuild_dense`).
+    sorted: Vec<f64>,
     blocks: Vec<Vec<u32>>,
     starts: Vec<u32>,
     n: usize,
+}
+
+/// Two lists are equal when every particle has the same neighbours in the same order (the
+/// scratch does not count).
+impl PartialEq for NeighborList {
+    fn eq(&self, other: &Self) -> bool {
+        self.n == other.n && (0..self.n).all(|i| self.of(i) == other.of(i))
+    }
 }
 
 impl NeighborList {
@@ -226,6 +298,10 @@ impl NeighborList {
         self.n = n_query;
         self.blocks.resize_with(nblocks, Vec::new);
         self.starts.resize(n_query + nblocks, 0);
+        if grid.is_dense() {
+            self.rebuild_dense(&grid, x, h);
+            return;
+        }
         self.blocks
             .par_iter_mut()
             .zip(self.starts.par_chunks_mut(BLOCK + 1))
@@ -256,11 +332,86 @@ impl NeighborList {
             });
     }
 
+    /// `rebuild` over a dense cell table. Positions and h are first copied in the table's
+    /// order (structure of arrays), so each row of candidate cells is a contiguous range:
+    /// the distance test of a whole row runs as one vectorised loop into a mask, and the
+    /// neighbours are then picked out without a branch. Same lists, same order.
+    fn rebuild_dense<const D: usize>(&mut self, grid: &CellGrid<D>, x: &[[f64; D]], h: &[f64]) {
+        let members = grid.members();
+        let n = members.len();
+        // Each column padded with LANES entries far away, so that the mask of a row can
+        // always run over whole vectors.
+        let col = n + LANES;
+        self.sorted.clear();
+        self.sorted.resize((D + 1) * col, f64::INFINITY);
+        {
+            let (pos, hs) = self.sorted.split_at_mut(D * col);
+            for (c, column) in pos.chunks_mut(col).enumerate() {
+                column[..n]
+                    .par_iter_mut()
+                    .zip(members.par_iter())
+                    .for_each(|(v, &j)| *v = x[j as usize][c]);
+            }
+            hs[..n]
+                .par_iter_mut()
+                .zip(members.par_iter())
+                .for_each(|(v, &j)| *v = h[j as usize]);
+            hs[n..].fill(0.0);
+        }
+        let sorted = &self.sorted;
+        let pos: [&[f64]; D] = std::array::from_fn(|c| &sorted[c * col..(c + 1) * col]);
+        let hs = &sorted[D * col..(D + 1) * col];
+        let n_query = self.n;
+        self.blocks
+            .par_iter_mut()
+            .zip(self.starts.par_chunks_mut(BLOCK + 1))
+            .enumerate()
+            .for_each(|(b, (idx, starts))| {
+                idx.clear();
+                let mut keep: Vec<u8> = Vec::new();
+                let mut ranges: Vec<(usize, usize)> = Vec::new();
+                let mut cell = u64::MAX;
+                let first = b * BLOCK;
+                let last = ((b + 1) * BLOCK).min(n_query);
+                for i in first..last {
+                    starts[i - first] = idx.len() as u32;
+                    let xi = x[i];
+                    let hi = h[i];
+                    // Particles in index order mostly follow each other through a cell, so
+                    // the rows of the last one are usually still right.
+                    let key = grid.cell_key(&xi);
+                    if key != cell {
+                        grid.candidate_ranges(&xi, &mut ranges);
+                        cell = key;
+                    }
+                    let total: usize = ranges
+                        .iter()
+                        .map(|&(lo, hi)| (hi - lo).div_ceil(LANES) * LANES)
+                        .sum();
+                    keep.resize(total, 0);
+                    mask_isa::<D>(&xi, hi, &pos, hs, &ranges, &mut keep);
+                    let mut end = idx.len();
+                    idx.resize(end + total, 0);
+                    let mut o = 0;
+                    for &(lo, hi_end) in &ranges {
+                        for (&j, &k) in members[lo..hi_end].iter().zip(&keep[o..]) {
+                            idx[end] = j;
+                            end += (k & (j != i as u32) as u8) as usize;
+                        }
+                        o += (hi_end - lo).div_ceil(LANES) * LANES;
+                    }
+                    idx.truncate(end);
+                }
+                starts[last - first] = idx.len() as u32;
+            });
+    }
+
     /// Lists given whole (sorted or not), in the same layout.
     pub fn from_lists(lists: &[Vec<u32>]) -> Self {
         let n = lists.len();
         let nblocks = n.div_ceil(BLOCK);
         let mut nl = NeighborList {
+            sorted: Vec::new(),
             blocks: vec![Vec::new(); nblocks],
             starts: Vec::with_capacity(n + nblocks),
             n,
@@ -290,6 +441,55 @@ impl NeighborList {
             .collect();
         Self::from_lists(&lists)
     }
+}
+
+/// The mask of a row runs over whole vectors of this many candidates.
+const LANES: usize = 8;
+
+/// For each range (lo, hi) of the candidates in cell order, one after the other, each
+/// padded to whole vectors of LANES: keep = 1 where the candidate (at pos[.][k], with h
+/// hs[k]) is within the support of the particle at xi with h hi, else 0. Branch-free and
+/// vectorised; `keep` holds the padded total.
+#[inline(always)]
+fn mask<const D: usize>(
+    xi: &[f64; D],
+    hi: f64,
+    pos: &[&[f64]; D],
+    hs: &[f64],
+    ranges: &[(usize, usize)],
+    keep: &mut [u8],
+) {
+    let mut o = 0;
+    for &(lo, hi_end) in ranges {
+        let blocks = (hi_end - lo).div_ceil(LANES);
+        for b in 0..blocks {
+            let s = lo + b * LANES;
+            let p: [&[f64]; D] = std::array::from_fn(|c| &pos[c][s..s + LANES]);
+            let h = &hs[s..s + LANES];
+            let out = &mut keep[o..o + LANES];
+            for k in 0..LANES {
+                let mut r2 = 0.0;
+                for c in 0..D {
+                    let d = xi[c] - p[c][k];
+                    r2 += d * d;
+                }
+                let support = SUPPORT * 0.5 * (hi + h[k]);
+                out[k] = (r2 < support * support) as u8;
+            }
+            o += LANES;
+        }
+    }
+}
+
+crate::physics::isa::lane_dispatch! {
+    fn mask_isa<const D: usize>(
+        xi: &[f64; D],
+        hi: f64,
+        pos: &[&[f64]; D],
+        hs: &[f64],
+        ranges: &[(usize, usize)],
+        keep: &mut [u8],
+    ) => mask
 }
 
 #[inline(always)]

@@ -1,8 +1,10 @@
 //! Pass 1: correction matrix, density rate, velocity gradient, XSPH.
 
+use super::isa::lane_dispatch;
 use super::momentum_energy::CHUNK;
 use super::{Rates, SphParams};
-use crate::math::{identity, invert, norm2, sub, Matrix};
+use crate::kernel::Kernel;
+use crate::math::{identity, invert, Matrix};
 use crate::neighbors::NeighborList;
 use crate::particles::Particles;
 use rayon::iter::Either;
@@ -47,7 +49,7 @@ pub fn kinematics<const D: usize>(
     // correction is applied to A afterwards: grad v = -A L^T and
     // d rho/dt = rho sum V v_ij . L g = -rho tr(grad v). (Applying L pair by pair needs M
     // first, so a second loop over the neighbours.)
-    let one = |i: usize| -> Kin<D> {
+    let one = |ln: &mut Lanes<D>, i: usize| -> Kin<D> {
         let xi = p.x[i];
         let vi = p.v[i];
         let hi = p.h[i];
@@ -59,45 +61,50 @@ pub fn kinematics<const D: usize>(
             0.0
         };
         let mut xsph_dv = [0.0; D];
-        let mut wbuf = [0.0f64; CHUNK];
-        let mut vfbuf = [0.0f64; CHUNK];
+        ln.sa = [[[0.0; W]; D]; D];
+        ln.sm = [[[0.0; W]; D]; D];
         for chunk in nl.of(i).chunks(CHUNK) {
-            // The kernel and its gradient factor for the whole chunk first: independent
-            // iterations whose square roots and divisions overlap (see pass 2).
-            for ((wk, vfk), &j) in wbuf.iter_mut().zip(vfbuf.iter_mut()).zip(chunk) {
+            // Gather the chunk into lanes, then the kernel of every pair in one vectorised
+            // loop, then the sums in list order.
+            for (q, &j) in chunk.iter().enumerate() {
                 let j = j as usize;
-                let r = norm2(&sub(&xi, &p.x[j])).sqrt();
-                let (w, dw) = k.w_and_dw(r, 0.5 * (hi + p.h[j]));
-                let f = if r > 0.0 { dw / r } else { 0.0 };
-                *wk = w;
-                *vfk = p.mass[j] / p.rho[j] * f;
-            }
-            for ((&w, &vf), &j) in wbuf.iter().zip(&vfbuf).zip(chunk) {
-                let j = j as usize;
-                let xij = sub(&xi, &p.x[j]);
-                let vij = sub(&vi, &p.v[j]);
+                let (xj, vj) = (&p.x[j], &p.v[j]);
                 for a in 0..D {
-                    let va = vf * vij[a];
-                    for b in 0..D {
-                        a_sum[a][b] += va * xij[b];
-                    }
+                    ln.x[a][q] = xi[a] - xj[a];
+                    ln.v[a][q] = vi[a] - vj[a];
                 }
-                if gc {
-                    for a in 0..D {
-                        let xa = vf * xij[a];
-                        for b in 0..D {
-                            m[a][b] -= xa * xij[b];
+                ln.h[q] = 0.5 * (hi + p.h[j]);
+                ln.vol[q] = p.mass[j] / p.rho[j];
+            }
+            let len = chunk.len();
+            if gc {
+                kernel_lanes_isa::<D, true>(ln, len, &k);
+            } else {
+                kernel_lanes_isa::<D, false>(ln, len, &k);
+            }
+            if prm.summation_density || prm.xsph != 0.0 {
+                for (q, &j) in chunk.iter().enumerate() {
+                    let j = j as usize;
+                    let w = ln.w[q];
+                    if prm.summation_density {
+                        rho_sum += p.mass[j] * w;
+                    }
+                    if prm.xsph != 0.0 {
+                        let f = prm.xsph * p.mass[j] / (0.5 * (p.rho[i] + p.rho[j])) * w;
+                        for a in 0..D {
+                            xsph_dv[a] -= f * ln.v[a][q];
                         }
                     }
                 }
-                if prm.summation_density {
-                    rho_sum += p.mass[j] * w;
-                }
-                if prm.xsph != 0.0 {
-                    let f = prm.xsph * p.mass[j] / (0.5 * (p.rho[i] + p.rho[j])) * w;
-                    for a in 0..D {
-                        xsph_dv[a] -= f * vij[a];
-                    }
+            }
+        }
+        // The lanes' partial sums, in lane order.
+        for a in 0..D {
+            for b in 0..D {
+                a_sum[a][b] = ln.sa[a][b].iter().sum();
+                if gc && b >= a {
+                    m[a][b] = ln.sm[a][b].iter().sum();
+                    m[b][a] = m[a][b];
                 }
             }
         }
@@ -146,8 +153,8 @@ pub fn kinematics<const D: usize>(
         .zip(optional(&mut rates.rho_sum, n))
         .zip(optional(&mut rates.xsph_dv, n))
         .enumerate()
-        .for_each(|(i, ((((d, g), c), rs), x))| {
-            let r = one(i);
+        .for_each_init(Lanes::<D>::new, |ln, (i, ((((d, g), c), rs), x))| {
+            let r = one(ln, i);
             *d = r.drho;
             *g = r.grad_v;
             if let Some(c) = c {
@@ -160,6 +167,104 @@ pub fn kinematics<const D: usize>(
                 *x = r.xsph_dv;
             }
         });
+}
+
+/// One chunk of neighbours in lanes: x_ij, v_ij, h_ij and V_j gathered, then W_ij, the
+/// gradient factor f = (dW/dr)/r and V_j f.
+struct Lanes<const D: usize> {
+    x: [[f64; CHUNK]; D],
+    v: [[f64; CHUNK]; D],
+    h: [f64; CHUNK],
+    vol: [f64; CHUNK],
+    r: [f64; CHUNK],
+    w: [f64; CHUNK],
+    f: [f64; CHUNK],
+    vf: [f64; CHUNK],
+    /// Partial sums of A = sum V v_ij (x) g and of M = -sum V x_ij (x) g (M symmetric: the
+    /// upper triangle), lane by lane.
+    sa: [[[f64; W]; D]; D],
+    sm: [[[f64; W]; D]; D],
+}
+
+/// Lanes of the partial sums: the pairs of a chunk are summed in W interleaved sums (pair q
+/// into sum q mod W), added up in lane order at the end. The order is fixed, so the result
+/// does not depend on the vector width the CPU has or on the thread count.
+const W: usize = 8;
+
+impl<const D: usize> Lanes<D> {
+    fn new() -> Box<Self> {
+        let z = [0.0; CHUNK];
+        Box::new(Lanes {
+            x: [z; D],
+            v: [z; D],
+            h: z,
+            vol: z,
+            r: z,
+            w: z,
+            f: z,
+            vf: z,
+            sa: [[[0.0; W]; D]; D],
+            sm: [[[0.0; W]; D]; D],
+        })
+    }
+}
+
+/// The kernel of lanes 0..len and the pairs' share of A and M, branch-free over contiguous
+/// lanes (vectorised).
+#[inline(always)]
+fn kernel_lanes<const D: usize, const GC: bool>(ln: &mut Lanes<D>, len: usize, k: &Kernel) {
+    let len = len.min(CHUNK);
+    for q in 0..len {
+        let mut r2 = 0.0;
+        for a in 0..D {
+            r2 += ln.x[a][q] * ln.x[a][q];
+        }
+        ln.r[q] = r2.sqrt();
+    }
+    k.w_and_grad_over_r_lanes(
+        &ln.r[..len],
+        &ln.h[..len],
+        &mut ln.w[..len],
+        &mut ln.f[..len],
+    );
+    for q in 0..len {
+        ln.vf[q] = ln.vol[q] * ln.f[q];
+    }
+    // Pad to whole lanes with pairs that add nothing.
+    let end = len.div_ceil(W) * W;
+    for q in len..end {
+        ln.vf[q] = 0.0;
+        for a in 0..D {
+            ln.x[a][q] = 0.0;
+            ln.v[a][q] = 0.0;
+        }
+    }
+    let (mut sa, mut sm) = (ln.sa, ln.sm);
+    for blk in (0..end).step_by(W) {
+        for l in 0..W {
+            let q = blk + l;
+            let vf = ln.vf[q];
+            for a in 0..D {
+                let va = vf * ln.v[a][q];
+                for b in 0..D {
+                    sa[a][b][l] += va * ln.x[b][q];
+                }
+            }
+            if GC {
+                for a in 0..D {
+                    let xa = vf * ln.x[a][q];
+                    for b in a..D {
+                        sm[a][b][l] -= xa * ln.x[b][q];
+                    }
+                }
+            }
+        }
+    }
+    (ln.sa, ln.sm) = (sa, sm);
+}
+
+lane_dispatch! {
+    fn kernel_lanes_isa<const D: usize, const GC: bool>(ln: &mut Lanes<D>, len: usize, k: &Kernel) => kernel_lanes
 }
 
 /// The first n entries of `v` one by one, or n times None when `v` is empty (an option

@@ -9,6 +9,7 @@
 //! order, so any thread count gives the same bits.
 
 pub mod artificial_stress;
+pub mod isa;
 pub mod kinematics;
 pub mod momentum_energy;
 pub mod monaghan_viscosity;

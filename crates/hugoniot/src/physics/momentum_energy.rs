@@ -1,8 +1,9 @@
 //! Pass 2: acceleration and energy rate (PHYSICS.md section 2, seed 000 eq. 12-15).
 
+use super::isa::lane_dispatch;
 use super::monaghan_viscosity::pi_ij;
 use super::{Rates, SphParams};
-use crate::math::{dot, norm2, sub};
+use crate::kernel::Kernel;
 use crate::neighbors::NeighborList;
 use crate::particles::Particles;
 use rayon::prelude::*;
@@ -35,6 +36,246 @@ pub fn momentum_energy<const D: usize>(
     prm: &SphParams,
     rates: &mut Rates<D>,
 ) {
+    match (prm.gradient_correction, prm.strength) {
+        (false, false) => run::<D, false, false>(p, nl, prm, rates),
+        (false, true) => run::<D, false, true>(p, nl, prm, rates),
+        (true, false) => run::<D, true, false>(p, nl, prm, rates),
+        (true, true) => run::<D, true, true>(p, nl, prm, rates),
+    }
+}
+
+/// What pass 2 needs of particle i itself.
+struct Own<const D: usize> {
+    rho: f64,
+    p: f64,
+    /// sigma_i = -p_i I + S_i (with strength).
+    sig: [[f64; D]; D],
+    /// L_i (with the gradient correction).
+    l: [[f64; D]; D],
+}
+
+/// One chunk of neighbours in lanes (structure of arrays), pair quantities first gathered
+/// from the particle arrays, then the pair arithmetic's results.
+struct Lanes<const D: usize> {
+    /// x_ij = x_i - x_j.
+    x: [[f64; CHUNK]; D],
+    /// v_ij = v_i - v_j.
+    v: [[f64; CHUNK]; D],
+    /// h_ij = (h_i + h_j)/2, and its inverse.
+    h: [f64; CHUNK],
+    inv_h: [f64; CHUNK],
+    /// |x_ij|^2 and |x_ij|.
+    r2: [f64; CHUNK],
+    r: [f64; CHUNK],
+    /// (c_i + c_j)/2 and (rho_i + rho_j)/2.
+    c_bar: [f64; CHUNK],
+    rho_bar: [f64; CHUNK],
+    rho: [f64; CHUNK],
+    p: [f64; CHUNK],
+    m: [f64; CHUNK],
+    /// sigma_j as [xx, yy, zz, xy, yz, zx] (with strength).
+    s: [[f64; CHUNK]; 6],
+    /// L_j row by row (with the gradient correction).
+    l: [[f64; CHUNK]; 9],
+    alpha: [f64; CHUNK],
+    beta: [f64; CHUNK],
+    /// The kernel factor (dW/dr)/r.
+    f: [f64; CHUNK],
+    // Results, pair by pair.
+    acc: [[f64; CHUNK]; D],
+    de: [f64; CHUNK],
+    mu: [f64; CHUNK],
+    pi: [f64; CHUNK],
+    /// G_ij (corrected when the correction is on).
+    g: [[f64; CHUNK]; D],
+    /// The largest -mu_ij of the chunk.
+    mu_max: f64,
+    /// Partial sums of the acceleration and the energy rate, lane by lane (see `W`).
+    sacc: [[f64; W]; D],
+    sde: [f64; W],
+}
+
+/// Lanes of the partial sums: pair q of a chunk goes into sum q mod W, and the W sums are
+/// added up in lane order at the end. The order is fixed, so the result depends neither on
+/// the vector width the CPU has nor on the thread count.
+const W: usize = 8;
+
+impl<const D: usize> Lanes<D> {
+    fn new(alpha: f64, beta: f64) -> Box<Self> {
+        let z = [0.0; CHUNK];
+        Box::new(Lanes {
+            x: [z; D],
+            v: [z; D],
+            h: z,
+            inv_h: z,
+            r2: z,
+            r: z,
+            c_bar: z,
+            rho_bar: z,
+            rho: z,
+            p: z,
+            m: z,
+            s: [z; 6],
+            l: [z; 9],
+            alpha: [alpha; CHUNK],
+            beta: [beta; CHUNK],
+            f: z,
+            acc: [z; D],
+            de: z,
+            mu: z,
+            pi: z,
+            g: [z; D],
+            mu_max: 0.0,
+            sacc: [[0.0; W]; D],
+            sde: [0.0; W],
+        })
+    }
+}
+
+/// The component of sigma stored as [xx, yy, zz, xy, yz, zx] at row a, column b.
+#[inline(always)]
+const fn comp(a: usize, b: usize) -> usize {
+    if a == b {
+        a
+    } else {
+        match a + b {
+            1 => 3,
+            3 => 4,
+            _ => 5,
+        }
+    }
+}
+
+/// The pair arithmetic of one gathered chunk, lanes 0..len: branch-free and over contiguous
+/// lanes, so that it vectorises. Every expression is the one-pair-at-a-time form, in the
+/// same order, so the bits do not depend on the lane width.
+#[inline(always)]
+fn lane_arithmetic<const D: usize, const GC: bool, const STR: bool>(
+    o: &Own<D>,
+    ln: &mut Lanes<D>,
+    len: usize,
+    k: &Kernel,
+    eta: f64,
+) {
+    let len = len.min(CHUNK);
+    for q in 0..len {
+        let mut r2 = 0.0;
+        for a in 0..D {
+            r2 += ln.x[a][q] * ln.x[a][q];
+        }
+        ln.r2[q] = r2;
+        ln.r[q] = r2.sqrt();
+        ln.inv_h[q] = 1.0 / ln.h[q];
+    }
+    k.grad_over_r_lanes(&ln.r[..len], &ln.inv_h[..len], &mut ln.f[..len]);
+    for q in 0..len {
+        let f = ln.f[q];
+        let mut g: [f64; D] = std::array::from_fn(|a| f * ln.x[a][q]);
+        if GC {
+            let mut gc = [0.0; D];
+            for a in 0..D {
+                let mut s = 0.0;
+                for b in 0..D {
+                    s += 0.5 * (o.l[a][b] + ln.l[a * D + b][q]) * g[b];
+                }
+                gc[a] = s;
+            }
+            g = gc;
+        }
+        let mut vx = 0.0;
+        for a in 0..D {
+            vx += ln.v[a][q] * ln.x[a][q];
+        }
+        let (pi, mu) = pi_ij(
+            vx,
+            ln.r2[q],
+            ln.h[q],
+            ln.c_bar[q],
+            ln.rho_bar[q],
+            ln.alpha[q],
+            ln.beta[q],
+            eta,
+        );
+        let m = ln.m[q];
+        let mut vg = 0.0;
+        for a in 0..D {
+            vg += ln.v[a][q] * g[a];
+        }
+        if STR {
+            // Full stress sigma = -p I + S (tension positive):
+            //   a_i^a += m_j (sigma_i^ab + sigma_j^ab)/(rho_i rho_j) G^b - m_j Pi G^a
+            //   de_i  += -m_j sigma_i^ab v_ij^a G^b/(rho_i rho_j) + m_j Pi/2 v_ij . G
+            let w = m / (o.rho * ln.rho[q]);
+            let mut work = 0.0;
+            for a in 0..D {
+                let mut t = 0.0;
+                for b in 0..D {
+                    t += (o.sig[a][b] + ln.s[comp(a, b)][q]) * g[b];
+                    work += o.sig[a][b] * ln.v[a][q] * g[b];
+                }
+                ln.acc[a][q] = w * t - m * pi * g[a];
+            }
+            ln.de[q] = -w * work + 0.5 * m * pi * vg;
+        } else {
+            let fp = m * ((o.p + ln.p[q]) / (o.rho * ln.rho[q]) + pi);
+            for a in 0..D {
+                ln.acc[a][q] = 0.0 - fp * g[a];
+            }
+            ln.de[q] = m * (o.p / (o.rho * ln.rho[q]) + 0.5 * pi) * vg;
+        }
+        ln.mu[q] = mu;
+        ln.pi[q] = pi;
+        for a in 0..D {
+            ln.g[a][q] = g[a];
+        }
+    }
+    // A maximum does not depend on the order.
+    ln.mu_max = ln.mu[..len].iter().fold(0.0f64, |m, &x| m.max(-x));
+}
+
+/// Adds lanes 0..len of the pairs' acceleration and energy rate to the partial sums.
+#[inline(always)]
+fn accumulate<const D: usize>(ln: &mut Lanes<D>, len: usize) {
+    let len = len.min(CHUNK);
+    let end = len.div_ceil(W) * W;
+    for q in len..end {
+        for a in 0..D {
+            ln.acc[a][q] = 0.0;
+        }
+        ln.de[q] = 0.0;
+    }
+    let (mut sacc, mut sde) = (ln.sacc, ln.sde);
+    for blk in (0..end).step_by(W) {
+        for l in 0..W {
+            for a in 0..D {
+                sacc[a][l] += ln.acc[a][blk + l];
+            }
+            sde[l] += ln.de[blk + l];
+        }
+    }
+    (ln.sacc, ln.sde) = (sacc, sde);
+}
+
+lane_dispatch! {
+    fn accumulate_isa<const D: usize>(ln: &mut Lanes<D>, len: usize) => accumulate
+}
+
+lane_dispatch! {
+    fn lane_arithmetic_isa<const D: usize, const GC: bool, const STR: bool>(
+        o: &Own<D>,
+        ln: &mut Lanes<D>,
+        len: usize,
+        k: &Kernel,
+        eta: f64,
+    ) => lane_arithmetic
+}
+
+fn run<const D: usize, const GC: bool, const STR: bool>(
+    p: &Particles<D>,
+    nl: &NeighborList,
+    prm: &SphParams,
+    rates: &mut Rates<D>,
+) {
     let n = rates.acc.len();
     let k = prm.kernel;
     let visc = prm.viscosity;
@@ -47,119 +288,112 @@ pub fn momentum_energy<const D: usize>(
     } else {
         0.0
     };
-    let one = |i: usize| -> ([f64; D], f64, f64, [f64; D], [f64; D]) {
+    let one = |ln: &mut Lanes<D>, i: usize| -> ([f64; D], f64, f64, [f64; D], [f64; D]) {
         let xi = p.x[i];
         let vi = p.v[i];
         let hi = p.h[i];
+        let (ci, rhoi) = (p.sound_speed[i], p.rho[i]);
+        let own = Own {
+            rho: rhoi,
+            p: p.pressure[i],
+            sig: if STR {
+                stress_block::<D>(p.pressure[i], &p.stress_dev[i])
+            } else {
+                [[0.0; D]; D]
+            },
+            l: if GC { corr[i] } else { [[0.0; D]; D] },
+        };
         let mut acc_total = [0.0; D];
         let mut acc_wall = [0.0; D];
         let mut acc_wall_av = [0.0; D];
-        let mut de = 0.0;
         let mut max_mu = 0.0f64;
-        let sig_i = stress_block::<D>(p.pressure[i], &p.stress_dev[i]);
-        let mut fbuf = [0.0f64; CHUNK];
+        ln.sacc = [[0.0; W]; D];
+        ln.sde = [0.0; W];
         for chunk in nl.of(i).chunks(CHUNK) {
-            // First the kernel factor of every pair of the chunk: a short loop of independent
-            // iterations (sqrt, two divisions), so their latencies overlap instead of
-            // stalling the long pair body below.
-            for (fk, &j) in fbuf.iter_mut().zip(chunk) {
+            // Gather the chunk's neighbours into lanes.
+            for (q, &j) in chunk.iter().enumerate() {
                 let j = j as usize;
-                let r = norm2(&sub(&xi, &p.x[j])).sqrt();
-                *fk = k.grad_over_r(r, 1.0 / (0.5 * (hi + p.h[j])));
-            }
-            for (&f, &j) in fbuf.iter().zip(chunk) {
-                let j = j as usize;
-                let mut acc = [0.0; D];
-                let xij = sub(&xi, &p.x[j]);
-                let r2 = norm2(&xij);
-                let hij = 0.5 * (hi + p.h[j]);
-                let w_of = |r: f64| k.w(r, hij);
-                let mut g: [f64; D] = std::array::from_fn(|a| f * xij[a]);
-                if prm.gradient_correction {
-                    let (li, lj) = (&corr[i], &corr[j]);
-                    let mut gc = [0.0; D];
-                    for a in 0..D {
-                        let mut s = 0.0;
-                        for b in 0..D {
-                            s += 0.5 * (li[a][b] + lj[a][b]) * g[b];
-                        }
-                        gc[a] = s;
-                    }
-                    g = gc;
+                let (xj, vj) = (&p.x[j], &p.v[j]);
+                for a in 0..D {
+                    ln.x[a][q] = xi[a] - xj[a];
+                    ln.v[a][q] = vi[a] - vj[a];
                 }
-                let vij = sub(&vi, &p.v[j]);
-                let vx = dot(&vij, &xij);
-                // With the viscosity switch the pair uses the mean of the two alphas, and
-                // beta scaled with it.
-                let (alpha, beta) = if switched {
+                ln.h[q] = 0.5 * (hi + p.h[j]);
+                ln.c_bar[q] = 0.5 * (ci + p.sound_speed[j]);
+                ln.rho_bar[q] = 0.5 * (rhoi + p.rho[j]);
+                ln.rho[q] = p.rho[j];
+                ln.p[q] = p.pressure[j];
+                ln.m[q] = p.mass[j];
+                if STR {
+                    let sj = &p.stress_dev[j];
+                    let pj = p.pressure[j];
+                    for c in 0..D {
+                        ln.s[c][q] = sj[c] - pj;
+                    }
+                    if D >= 2 {
+                        ln.s[3][q] = sj[3];
+                    }
+                    if D == 3 {
+                        ln.s[4][q] = sj[4];
+                        ln.s[5][q] = sj[5];
+                    }
+                }
+                if GC {
+                    let lj = &corr[j];
+                    for a in 0..D {
+                        for b in 0..D {
+                            ln.l[a * D + b][q] = lj[a][b];
+                        }
+                    }
+                }
+                if switched {
+                    // The pair uses the mean of the two alphas, and beta scaled with it.
                     let a = 0.5 * (p.av_alpha[i] + p.av_alpha[j]);
-                    (a, visc.beta * a * inv_alpha_max)
-                } else {
-                    (visc.alpha, visc.beta)
-                };
-                let (pi, mu) = pi_ij(
-                    vx,
-                    r2,
-                    hij,
-                    0.5 * (p.sound_speed[i] + p.sound_speed[j]),
-                    0.5 * (p.rho[i] + p.rho[j]),
-                    alpha,
-                    beta,
-                    visc.eta,
-                );
-                max_mu = max_mu.max(-mu);
-                if let Some((_, n_exp)) = prm.artificial_stress {
+                    ln.alpha[q] = a;
+                    ln.beta[q] = visc.beta * a * inv_alpha_max;
+                }
+            }
+            let len = chunk.len();
+            lane_arithmetic_isa::<D, GC, STR>(&own, ln, len, &k, visc.eta);
+            if let Some((_, n_exp)) = prm.artificial_stress {
+                // The artificial stress (Monaghan 2000; Gray et al. 2001) adds
+                // m_j f^n (R_i + R_j) G, f = W(r)/W(dp): a power, left out of the lanes.
+                for (q, &j) in chunk.iter().enumerate() {
+                    let j = j as usize;
+                    let hij = ln.h[q];
                     let dp = hij / prm.h_factor;
-                    let f = (w_of(r2.sqrt()) / k.w(dp, hij)).powf(n_exp);
+                    let f = (k.w(ln.r[q], hij) / k.w(dp, hij)).powf(n_exp);
                     let (ri, rj) = (&art[i], &art[j]);
                     for a in 0..D {
                         let mut t = 0.0;
                         for b in 0..D {
-                            t += (ri[a][b] + rj[a][b]) * g[b];
+                            t += (ri[a][b] + rj[a][b]) * ln.g[b][q];
                         }
-                        acc[a] += p.mass[j] * f * t;
+                        ln.acc[a][q] += p.mass[j] * f * t;
                     }
                 }
-                if prm.strength {
-                    // Full stress sigma = -p I + S (tension positive):
-                    //   a_i^a += m_j (sigma_i^ab + sigma_j^ab)/(rho_i rho_j) G^b - m_j Pi G^a
-                    //   de_i  += -m_j sigma_i^ab v_ij^a G^b/(rho_i rho_j) + m_j Pi/2 v_ij . G
-                    let w = p.mass[j] / (p.rho[i] * p.rho[j]);
-                    let sj = stress_block::<D>(p.pressure[j], &p.stress_dev[j]);
-                    let mut work = 0.0;
-                    for a in 0..D {
-                        let mut t = 0.0;
-                        for b in 0..D {
-                            t += (sig_i[a][b] + sj[a][b]) * g[b];
-                            work += sig_i[a][b] * vij[a] * g[b];
+            }
+            accumulate_isa::<D>(ln, len);
+            max_mu = max_mu.max(ln.mu_max);
+            if split != usize::MAX {
+                for (q, &j) in chunk.iter().enumerate() {
+                    if j as usize >= split {
+                        for a in 0..D {
+                            acc_wall[a] += ln.acc[a][q];
+                            acc_wall_av[a] -= ln.m[q] * ln.pi[q] * ln.g[a][q];
                         }
-                        acc[a] += w * t - p.mass[j] * pi * g[a];
-                    }
-                    de += -w * work + 0.5 * p.mass[j] * pi * dot(&vij, &g);
-                } else {
-                    let f =
-                        p.mass[j] * ((p.pressure[i] + p.pressure[j]) / (p.rho[i] * p.rho[j]) + pi);
-                    for a in 0..D {
-                        acc[a] -= f * g[a];
-                    }
-                    de += p.mass[j]
-                        * (p.pressure[i] / (p.rho[i] * p.rho[j]) + 0.5 * pi)
-                        * dot(&vij, &g);
-                }
-                for a in 0..D {
-                    acc_total[a] += acc[a];
-                }
-                if j >= split {
-                    for a in 0..D {
-                        acc_wall[a] += acc[a];
-                        acc_wall_av[a] -= p.mass[j] * pi * g[a];
                     }
                 }
             }
         }
+        for a in 0..D {
+            acc_total[a] = ln.sacc[a].iter().sum();
+        }
+        let de = ln.sde.iter().sum();
         (acc_total, de, max_mu, acc_wall, acc_wall_av)
     };
-    // Written in place (no per-step result buffer).
+    // Written in place (no per-step result buffer); one set of lanes per rayon job.
+    let init = || Lanes::<D>::new(visc.alpha, visc.beta);
     let walls = split != usize::MAX;
     if walls {
         rates.acc_wall.resize(n, [0.0; D]);
@@ -171,8 +405,8 @@ pub fn momentum_energy<const D: usize>(
             .zip(rates.acc_wall[..n].par_iter_mut())
             .zip(rates.acc_wall_av[..n].par_iter_mut())
             .enumerate()
-            .for_each(|(i, ((((a, de), mu), aw), av))| {
-                (*a, *de, *mu, *aw, *av) = one(i);
+            .for_each_init(init, |ln, (i, ((((a, de), mu), aw), av))| {
+                (*a, *de, *mu, *aw, *av) = one(ln, i);
             });
     } else {
         rates.acc[..n]
@@ -180,8 +414,8 @@ pub fn momentum_energy<const D: usize>(
             .zip(rates.de[..n].par_iter_mut())
             .zip(rates.max_mu[..n].par_iter_mut())
             .enumerate()
-            .for_each(|(i, ((a, de), mu))| {
-                let r = one(i);
+            .for_each_init(init, |ln, (i, ((a, de), mu))| {
+                let r = one(ln, i);
                 (*a, *de, *mu) = (r.0, r.1, r.2);
             });
     }

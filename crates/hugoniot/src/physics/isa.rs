@@ -1,0 +1,135 @@
+//! Which vector instructions the pair loops use, chosen once at run time.
+//!
+//! The pair loops of both passes gather a chunk of neighbours into lanes (structure of
+//! arrays) and then run branch-free arithmetic over them, which the compiler vectorises. A
+//! build for the generic x86-64 target may only use SSE2 (two f64 lanes), so the lane
+//! arithmetic is compiled a second and third time with AVX2 (4 lanes) and AVX-512 (8
+//! lanes) enabled, and the widest the CPU has is called. The results are the same bits on
+//! every path: element-wise IEEE add, multiply, divide and square root round the same way in
+//! any lane width, Rust never fuses a multiply and an add on its own, and the sums over the
+//! neighbours run in list order outside the vector code.
+//!
+//! `HUGONIOT_SIMD=baseline|avx2|avx512` narrows the choice (to compare them in
+//! `hugoniot bench`); a wider set than the CPU has is refused and the widest it has is used.
+
+use std::sync::atomic::{AtomicU8, Ordering};
+use std::sync::OnceLock;
+
+/// An instruction set the lane loops are compiled for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Isa {
+    /// The build's own target (SSE2 on generic x86-64).
+    Baseline,
+    /// AVX2: four f64 lanes.
+    Avx2,
+    /// AVX-512F: eight f64 lanes.
+    Avx512,
+}
+
+impl Isa {
+    pub fn name(self) -> &'static str {
+        match self {
+            Isa::Baseline => "baseline",
+            Isa::Avx2 => "avx2",
+            Isa::Avx512 => "avx512",
+        }
+    }
+}
+
+/// The widest instruction set this CPU runs (x86-64 only; elsewhere the baseline).
+fn widest() -> Isa {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            return Isa::Avx512;
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            return Isa::Avx2;
+        }
+    }
+    Isa::Baseline
+}
+
+/// 0: no override; else 1 + the rank of the forced set.
+static FORCED: AtomicU8 = AtomicU8::new(0);
+
+/// Use `isa` (or, if the CPU lacks it, the widest it has) from now on in the whole process;
+/// `None` goes back to the default. For tests and benchmarks that compare the paths: the
+/// results are the same bits on every path, so other work running meanwhile is unaffected.
+pub fn force_isa(isa: Option<Isa>) {
+    FORCED.store(isa.map_or(0, |i| i as u8 + 1), Ordering::Relaxed);
+}
+
+fn widest_cached() -> Isa {
+    static WIDEST: OnceLock<Isa> = OnceLock::new();
+    *WIDEST.get_or_init(widest)
+}
+
+/// The instruction set the pair loops use: the widest the CPU has, or the one
+/// `HUGONIOT_SIMD` (or `force_isa`) names if the CPU has it.
+pub fn isa() -> Isa {
+    let forced = FORCED.load(Ordering::Relaxed);
+    if forced != 0 {
+        let asked = match forced - 1 {
+            0 => Isa::Baseline,
+            1 => Isa::Avx2,
+            _ => Isa::Avx512,
+        };
+        let best = widest_cached();
+        return if asked as u8 <= best as u8 {
+            asked
+        } else {
+            best
+        };
+    }
+    static CHOSEN: OnceLock<Isa> = OnceLock::new();
+    *CHOSEN.get_or_init(|| {
+        let best = widest_cached();
+        let asked = match std::env::var("HUGONIOT_SIMD").ok().as_deref() {
+            Some("baseline") => Isa::Baseline,
+            Some("avx2") => Isa::Avx2,
+            Some("avx512") => Isa::Avx512,
+            _ => best,
+        };
+        let rank = |i: Isa| i as u8;
+        if rank(asked) <= rank(best) {
+            asked
+        } else {
+            best
+        }
+    })
+}
+
+/// Defines `$name`, which calls `$body` (an `#[inline(always)]` function) compiled for the
+/// instruction set `isa()` picks. The arguments are passed through unchanged.
+macro_rules! lane_dispatch {
+    (
+        fn $name:ident<$(const $c:ident: $ct:ty),*>($($arg:ident: $ty:ty),* $(,)?) => $body:ident
+    ) => {
+        #[inline(always)]
+        fn $name<$(const $c: $ct),*>($($arg: $ty),*) {
+            #[cfg(target_arch = "x86_64")]
+            {
+                #[target_feature(enable = "avx512f,avx512dq,avx512vl,avx2,avx")]
+                fn wide<$(const $c: $ct),*>($($arg: $ty),*) {
+                    $body::<$($c),*>($($arg),*)
+                }
+                #[target_feature(enable = "avx2,avx")]
+                fn mid<$(const $c: $ct),*>($($arg: $ty),*) {
+                    $body::<$($c),*>($($arg),*)
+                }
+                match $crate::physics::isa::isa() {
+                    // SAFETY: `isa()` returns these only when the CPU reports the features.
+                    $crate::physics::isa::Isa::Avx512 => unsafe { wide::<$($c),*>($($arg),*) },
+                    $crate::physics::isa::Isa::Avx2 => unsafe { mid::<$($c),*>($($arg),*) },
+                    $crate::physics::isa::Isa::Baseline => $body::<$($c),*>($($arg),*),
+                }
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            {
+                $body::<$($c),*>($($arg),*)
+            }
+        }
+    };
+}
+pub(crate) use lane_dispatch;

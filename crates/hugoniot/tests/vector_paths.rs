@@ -1,0 +1,118 @@
+//! The pair loops run compiled for SSE2, AVX2 or AVX-512, whichever the CPU has
+//! (`hugoniot::physics::isa`). Every path must give the same bits: a 3D impact with
+//! strength and the gradient correction, and a bird on a mirror wall with symmetry planes,
+//! each run on every path the CPU has, must write the same history and energy error.
+
+mod common;
+
+use common::load;
+use hugoniot::physics::isa::{force_isa, Isa};
+use hugoniot::run::{run, RunOptions};
+
+const IMPACT: &str = r#"
+title = "sphere on plate"
+dimension = 3
+[time]
+end = 6.0e-7
+cfl = 0.3
+output_every = 3.0e-7
+history_every = 5.0e-8
+[sph]
+kernel = "cubic_spline"
+h_factor = 1.2
+variable_h = true
+viscosity = { alpha = 1.0, beta = 1.0, eta = 0.1 }
+gradient_correction = true
+[[bodies]]
+name = "sphere"
+material = "al2024"
+shape = { sphere = { center = [0.0, 0.0, 1.6e-3], radius = 1.5e-3 } }
+spacing = 3.0e-4
+velocity = [0.0, 0.0, -1000.0]
+[[bodies]]
+name = "plate"
+material = "al2024"
+shape = { box = { min = [-2.5e-3, -2.5e-3, -1.2e-3], max = [2.5e-3, 2.5e-3, 0.0] } }
+spacing = 3.0e-4
+[output]
+directory = "unused"
+"#;
+
+const BIRD: &str = r#"
+title = "bird on a mirror wall, quarter"
+dimension = 3
+[time]
+end = 2.0e-6
+cfl = 0.3
+output_every = 1.0e-6
+history_every = 2.0e-7
+[sph]
+kernel = "wendland_c2"
+h_factor = 1.3
+variable_h = true
+viscosity = { alpha = 0.5, beta = 1.0, eta = 0.1 }
+[[bodies]]
+name = "bird"
+material = "gelatine"
+shape = { box = { min = [0.0, 0.0, 0.0], max = [4.0e-3, 4.0e-3, 6.0e-3] } }
+spacing = 5.0e-4
+velocity = [0.0, 0.0, -100.0]
+[[walls]]
+name = "wall"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+contact = { model = "mirror" }
+gauge_cell = 2.0e-3
+[[symmetry_planes]]
+point = [0.0, 0.0, 0.0]
+normal = [1.0, 0.0, 0.0]
+[[symmetry_planes]]
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 1.0, 0.0]
+[output]
+directory = "unused"
+"#;
+
+fn run_on(text: &str, isa: Isa) -> (String, String, u64) {
+    let dir = tempfile::tempdir().unwrap();
+    let opts = RunOptions {
+        output: Some(dir.path().to_path_buf()),
+        ..Default::default()
+    };
+    force_isa(Some(isa));
+    let s = run(&load(text), &opts, &mut |_| {}).unwrap();
+    force_isa(None);
+    let read = |f: &str| std::fs::read_to_string(dir.path().join(f)).unwrap_or_default();
+    (
+        read("history.csv"),
+        read("walls/wall.csv"),
+        s.energy_error.to_bits(),
+    )
+}
+
+#[test]
+fn every_vector_path_gives_the_same_bits() {
+    for (name, text) in [("impact", IMPACT), ("bird", BIRD)] {
+        let base = run_on(text, Isa::Baseline);
+        assert!(base.0.lines().count() > 3, "{name}: no history");
+        for isa in [Isa::Avx2, Isa::Avx512] {
+            let other = run_on(text, isa);
+            assert!(
+                other.0 == base.0,
+                "{name}: history differs on {}",
+                isa.name()
+            );
+            assert!(
+                other.1 == base.1,
+                "{name}: wall gauge differs on {}",
+                isa.name()
+            );
+            assert_eq!(
+                other.2,
+                base.2,
+                "{name}: energy error differs on {}",
+                isa.name()
+            );
+        }
+    }
+}
