@@ -40,7 +40,12 @@ impl Isa {
 fn widest() -> Isa {
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("avx512f") {
+        // Every feature the AVX-512 path is compiled with (see `lane_dispatch!`).
+        if std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("avx512dq")
+            && std::arch::is_x86_feature_detected!("avx512vl")
+            && std::arch::is_x86_feature_detected!("avx2")
+        {
             return Isa::Avx512;
         }
         if std::arch::is_x86_feature_detected!("avx2") {
@@ -110,6 +115,7 @@ macro_rules! lane_dispatch {
         fn $name<$(const $c: $ct),*>($($arg: $ty),*) {
             #[cfg(target_arch = "x86_64")]
             {
+                // Keep in step with `widest`, which checks these before `wide` is called.
                 #[target_feature(enable = "avx512f,avx512dq,avx512vl,avx2,avx")]
                 fn wide<$(const $c: $ct),*>($($arg: $ty),*) {
                     $body::<$($c),*>($($arg),*)

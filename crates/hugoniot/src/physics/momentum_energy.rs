@@ -46,12 +46,104 @@ pub fn momentum_energy<const D: usize>(
 
 /// What pass 2 needs of particle i itself.
 struct Own<const D: usize> {
+    x: [f64; D],
+    v: [f64; D],
+    h: f64,
+    c: f64,
+    alpha: f64,
     rho: f64,
     p: f64,
     /// sigma_i = -p_i I + S_i (with strength).
     sig: [[f64; D]; D],
     /// L_i (with the gradient correction).
     l: [[f64; D]; D],
+}
+
+/// The particle arrays pass 2 reads of the neighbours.
+struct Src<'a, const D: usize> {
+    x: &'a [[f64; D]],
+    v: &'a [[f64; D]],
+    h: &'a [f64],
+    c: &'a [f64],
+    rho: &'a [f64],
+    p: &'a [f64],
+    m: &'a [f64],
+    s: &'a [[f64; 6]],
+    l: &'a [[[f64; D]; D]],
+    /// Empty without the viscosity switch.
+    alpha: &'a [f64],
+    beta: f64,
+    inv_alpha_max: f64,
+    /// The shortest of the slices above that the pass reads.
+    bound: usize,
+}
+
+/// Gathers the neighbours `idx` into lanes 0..idx.len(), in loops the compiler can turn into
+/// vector gathers.
+///
+/// # Safety
+/// Every index in `idx` is below `src.bound`, the length of the shortest slice of `src`
+/// that the flags read (`lane_arithmetic` checks the chunk's largest index).
+#[inline(always)]
+unsafe fn gather<const D: usize, const GC: bool, const STR: bool>(
+    o: &Own<D>,
+    src: &Src<D>,
+    idx: &[u32],
+    ln: &mut Lanes<D>,
+) {
+    let len = idx.len().min(CHUNK);
+    for q in 0..len {
+        let j = *idx.get_unchecked(q) as usize;
+        let (xj, vj) = (src.x.get_unchecked(j), src.v.get_unchecked(j));
+        for a in 0..D {
+            ln.x[a][q] = o.x[a] - xj[a];
+            ln.v[a][q] = o.v[a] - vj[a];
+        }
+        ln.h[q] = 0.5 * (o.h + *src.h.get_unchecked(j));
+        ln.c_bar[q] = 0.5 * (o.c + *src.c.get_unchecked(j));
+        let rj = *src.rho.get_unchecked(j);
+        ln.rho_bar[q] = 0.5 * (o.rho + rj);
+        ln.rho[q] = rj;
+        ln.p[q] = *src.p.get_unchecked(j);
+        ln.m[q] = *src.m.get_unchecked(j);
+    }
+    if STR {
+        for q in 0..len {
+            let j = *idx.get_unchecked(q) as usize;
+            let sj = src.s.get_unchecked(j);
+            let pj = *src.p.get_unchecked(j);
+            for c in 0..D {
+                ln.s[c][q] = sj[c] - pj;
+            }
+            if D >= 2 {
+                ln.s[3][q] = sj[3];
+            }
+            if D == 3 {
+                ln.s[4][q] = sj[4];
+                ln.s[5][q] = sj[5];
+            }
+        }
+    }
+    if GC {
+        for q in 0..len {
+            let j = *idx.get_unchecked(q) as usize;
+            let lj = src.l.get_unchecked(j);
+            for a in 0..D {
+                for b in 0..D {
+                    ln.l[a * D + b][q] = lj[a][b];
+                }
+            }
+        }
+    }
+    if !src.alpha.is_empty() {
+        // The pair uses the mean of the two alphas, and beta scaled with it.
+        for q in 0..len {
+            let j = *idx.get_unchecked(q) as usize;
+            let a = 0.5 * (o.alpha + *src.alpha.get_unchecked(j));
+            ln.alpha[q] = a;
+            ln.beta[q] = src.beta * a * src.inv_alpha_max;
+        }
+    }
 }
 
 /// One chunk of neighbours in lanes (structure of arrays), pair quantities first gathered
@@ -152,12 +244,23 @@ const fn comp(a: usize, b: usize) -> usize {
 #[inline(always)]
 fn lane_arithmetic<const D: usize, const GC: bool, const STR: bool>(
     o: &Own<D>,
+    src: &Src<D>,
+    idx: &[u32],
     ln: &mut Lanes<D>,
-    len: usize,
     k: &Kernel,
     eta: f64,
 ) {
-    let len = len.min(CHUNK);
+    // The gather reads without bounds checks (so that it vectorises); one check of the
+    // chunk's largest index instead (a vectorised maximum).
+    let top = idx.iter().fold(0u32, |m, &j| m.max(j)) as usize;
+    assert!(
+        idx.is_empty() || top < src.bound,
+        "pass 2: neighbour index {top} beyond the particle arrays ({})",
+        src.bound
+    );
+    // SAFETY: every index of `idx` is below `src.bound`, the shortest slice read.
+    unsafe { gather::<D, GC, STR>(o, src, idx, ln) };
+    let len = idx.len().min(CHUNK);
     for q in 0..len {
         let mut r2 = 0.0;
         for a in 0..D {
@@ -263,8 +366,9 @@ lane_dispatch! {
 lane_dispatch! {
     fn lane_arithmetic_isa<const D: usize, const GC: bool, const STR: bool>(
         o: &Own<D>,
+        src: &Src<D>,
+        idx: &[u32],
         ln: &mut Lanes<D>,
-        len: usize,
         k: &Kernel,
         eta: f64,
     ) => lane_arithmetic
@@ -288,12 +392,46 @@ fn run<const D: usize, const GC: bool, const STR: bool>(
     } else {
         0.0
     };
+    let np = p.x.len();
+    let mut bound = [p.v.len(), p.h.len(), p.sound_speed.len(), p.rho.len()]
+        .into_iter()
+        .chain([p.pressure.len(), p.mass.len()])
+        .fold(np, usize::min);
+    if STR {
+        bound = bound.min(p.stress_dev.len());
+    }
+    if GC {
+        bound = bound.min(corr.len());
+    }
+    if switched {
+        bound = bound.min(p.av_alpha.len());
+    }
+    let src = Src {
+        x: &p.x,
+        v: &p.v,
+        h: &p.h,
+        c: &p.sound_speed,
+        rho: &p.rho,
+        p: &p.pressure,
+        m: &p.mass,
+        s: &p.stress_dev,
+        l: corr,
+        alpha: if switched { &p.av_alpha } else { &[] },
+        beta: visc.beta,
+        inv_alpha_max,
+        bound,
+    };
     let one = |ln: &mut Lanes<D>, i: usize| -> ([f64; D], f64, f64, [f64; D], [f64; D]) {
         let xi = p.x[i];
         let vi = p.v[i];
         let hi = p.h[i];
         let (ci, rhoi) = (p.sound_speed[i], p.rho[i]);
         let own = Own {
+            x: xi,
+            v: vi,
+            h: hi,
+            c: ci,
+            alpha: if switched { p.av_alpha[i] } else { 0.0 },
             rho: rhoi,
             p: p.pressure[i],
             sig: if STR {
@@ -310,51 +448,8 @@ fn run<const D: usize, const GC: bool, const STR: bool>(
         ln.sacc = [[0.0; W]; D];
         ln.sde = [0.0; W];
         for chunk in nl.of(i).chunks(CHUNK) {
-            // Gather the chunk's neighbours into lanes.
-            for (q, &j) in chunk.iter().enumerate() {
-                let j = j as usize;
-                let (xj, vj) = (&p.x[j], &p.v[j]);
-                for a in 0..D {
-                    ln.x[a][q] = xi[a] - xj[a];
-                    ln.v[a][q] = vi[a] - vj[a];
-                }
-                ln.h[q] = 0.5 * (hi + p.h[j]);
-                ln.c_bar[q] = 0.5 * (ci + p.sound_speed[j]);
-                ln.rho_bar[q] = 0.5 * (rhoi + p.rho[j]);
-                ln.rho[q] = p.rho[j];
-                ln.p[q] = p.pressure[j];
-                ln.m[q] = p.mass[j];
-                if STR {
-                    let sj = &p.stress_dev[j];
-                    let pj = p.pressure[j];
-                    for c in 0..D {
-                        ln.s[c][q] = sj[c] - pj;
-                    }
-                    if D >= 2 {
-                        ln.s[3][q] = sj[3];
-                    }
-                    if D == 3 {
-                        ln.s[4][q] = sj[4];
-                        ln.s[5][q] = sj[5];
-                    }
-                }
-                if GC {
-                    let lj = &corr[j];
-                    for a in 0..D {
-                        for b in 0..D {
-                            ln.l[a * D + b][q] = lj[a][b];
-                        }
-                    }
-                }
-                if switched {
-                    // The pair uses the mean of the two alphas, and beta scaled with it.
-                    let a = 0.5 * (p.av_alpha[i] + p.av_alpha[j]);
-                    ln.alpha[q] = a;
-                    ln.beta[q] = visc.beta * a * inv_alpha_max;
-                }
-            }
             let len = chunk.len();
-            lane_arithmetic_isa::<D, GC, STR>(&own, ln, len, &k, visc.eta);
+            lane_arithmetic_isa::<D, GC, STR>(&own, &src, chunk, ln, &k, visc.eta);
             if let Some((_, n_exp)) = prm.artificial_stress {
                 // The artificial stress (Monaghan 2000; Gray et al. 2001) adds
                 // m_j f^n (R_i + R_j) G, f = W(r)/W(dp): a power, left out of the lanes.
