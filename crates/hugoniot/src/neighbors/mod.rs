@@ -122,19 +122,64 @@ impl<const D: usize> CellGrid<D> {
         key
     }
 
+    /// Call `f(key_lo, key_hi)` for every row of cells within `reach` of `p`'s cell along
+    /// the first axis that lies in the box: the row's cells have the consecutive keys
+    /// key_lo..=key_hi. Rows come in increasing key order.
+    #[inline]
+    fn for_each_row(&self, p: &[f64; D], mut f: impl FnMut(u64, u64)) {
+        let c = self.coords(p);
+        let r = self.reach;
+        let side = (2 * r + 1) as usize;
+        let rows = side.pow(D as u32 - 1);
+        let x_lo = (c[0] - r).max(0);
+        let x_hi = (c[0] + r).min(self.dims[0] as i64 - 1);
+        for n in 0..rows {
+            let mut cc = c;
+            let mut m = n;
+            let mut ok = true;
+            for k in 1..D {
+                cc[k] = c[k] + (m % side) as i64 - r;
+                m /= side;
+                if cc[k] < 0 || cc[k] >= self.dims[k] as i64 {
+                    ok = false;
+                }
+            }
+            if !ok {
+                continue;
+            }
+            cc[0] = x_lo;
+            let key_lo = self.key(&cc);
+            f(key_lo, key_lo + (x_hi - x_lo) as u64);
+        }
+    }
+
     /// Call `f(j)` for every particle in the cells within `reach` of `p`'s cell (candidates;
     /// the caller checks the distance). Order: by cell key, then particle index. The cells
     /// of one row along the first axis have consecutive keys, so a row is one range.
     #[inline]
     pub fn for_each_candidate(&self, p: &[f64; D], mut f: impl FnMut(usize)) {
-        self.for_each_candidate_run(p, |run| {
-            for &j in run {
-                f(j as usize)
+        self.for_each_row(p, |key_lo, key_hi| {
+            if !self.start.is_empty() {
+                let (a, b) = (
+                    self.start[key_lo as usize] as usize,
+                    self.start[key_hi as usize + 1] as usize,
+                );
+                for &j in &self.members[a..b] {
+                    f(j as usize);
+                }
+            } else {
+                let start = self.entries.partition_point(|e| e.0 < key_lo);
+                for e in &self.entries[start..] {
+                    if e.0 > key_hi {
+                        break;
+                    }
+                    f(e.1 as usize);
+                }
             }
         });
     }
 
-    /// Whether the members are in one dense table (then `for_each_candidate_range` works).
+    /// Whether the members are in one dense table (then `candidate_ranges` works).
     pub fn is_dense(&self) -> bool {
         !self.start.is_empty()
     }
@@ -150,33 +195,11 @@ impl<const D: usize> CellGrid<D> {
         self.key(&self.coords(p))
     }
 
-    /// Dense table only: the candidates of `p` as ranges of `members()`, one per row of
-    /// cells (the same for every point of one cell), into `out`.
+    /// Dense table only: the candidates of `p` as ranges of `members()`, one per non-empty
+    /// row of cells (the same for every point of one cell), into `out`.
     pub fn candidate_ranges(&self, p: &[f64; D], out: &mut Vec<(usize, usize)>) {
         out.clear();
-        let c = self.coords(p);
-        let r = self.reach;
-        let side = (2 * r + 1) as usize;
-        let rows = side.pow(D as u32 - 1);
-        let x_lo = (c[0] - r).max(0);
-        let x_hi = (c[0] + r).min(self.dims[0] as i64 - 1);
-        for n in 0..rows {
-            let mut cc = c;
-            let mut m = n;
-            let mut ok = true;
-            for k in 1..D {
-                cc[k] = c[k] + (m % side) as i64 - r;
-                m /= side;
-                if cc[k] < 0 || cc[k] >= self.dims[k] as i64 {
-                    ok = false;
-                }
-            }
-            if !ok {
-                continue;
-            }
-            cc[0] = x_lo;
-            let key_lo = self.key(&cc);
-            let key_hi = key_lo + (x_hi - x_lo) as u64;
+        self.for_each_row(p, |key_lo, key_hi| {
             let (lo, hi) = (
                 self.start[key_lo as usize] as usize,
                 self.start[key_hi as usize + 1] as usize,
@@ -184,53 +207,7 @@ impl<const D: usize> CellGrid<D> {
             if hi > lo {
                 out.push((lo, hi));
             }
-        }
-    }
-
-    /// As `for_each_candidate`, a run of candidates at a time: one row of cells of the
-    /// dense table is one run; with sorted keys every candidate is a run of its own.
-    #[inline]
-    pub fn for_each_candidate_run(&self, p: &[f64; D], mut f: impl FnMut(&[u32])) {
-        let c = self.coords(p);
-        let r = self.reach;
-        let side = (2 * r + 1) as usize;
-        let rows = side.pow(D as u32 - 1);
-        let x_lo = (c[0] - r).max(0);
-        let x_hi = (c[0] + r).min(self.dims[0] as i64 - 1);
-        for n in 0..rows {
-            let mut cc = c;
-            let mut m = n;
-            let mut ok = true;
-            // The last axis varies slowest, so keys come out in increasing order.
-            for k in 1..D {
-                cc[k] = c[k] + (m % side) as i64 - r;
-                m /= side;
-                if cc[k] < 0 || cc[k] >= self.dims[k] as i64 {
-                    ok = false;
-                }
-            }
-            if !ok {
-                continue;
-            }
-            cc[0] = x_lo;
-            let key_lo = self.key(&cc);
-            let key_hi = key_lo + (x_hi - x_lo) as u64;
-            if !self.start.is_empty() {
-                let (a, b) = (
-                    self.start[key_lo as usize] as usize,
-                    self.start[key_hi as usize + 1] as usize,
-                );
-                f(&self.members[a..b]);
-            } else {
-                let start = self.entries.partition_point(|e| e.0 < key_lo);
-                for e in &self.entries[start..] {
-                    if e.0 > key_hi {
-                        break;
-                    }
-                    f(&[e.1]);
-                }
-            }
-        }
+        });
     }
 }
 

@@ -15,7 +15,8 @@
 use std::sync::atomic::{AtomicU8, Ordering};
 use std::sync::OnceLock;
 
-/// An instruction set the lane loops are compiled for.
+/// An instruction set the lane loops are compiled for, in increasing width (`isa` compares
+/// them by this order).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Isa {
     /// The build's own target (SSE2 on generic x86-64).
