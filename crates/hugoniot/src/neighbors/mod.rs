@@ -7,6 +7,8 @@
 //! the same lists.
 
 use crate::kernel::SUPPORT;
+// The mask of a row runs over whole vectors of this many candidates.
+use crate::physics::isa::LANES;
 use rayon::prelude::*;
 
 /// Particles sorted into cells of edge `cell` (sorted keys; a cell's members are found
@@ -319,8 +321,7 @@ impl NeighborList {
         // Each column padded with LANES entries far away, so that the mask of a row can
         // always run over whole vectors.
         let col = n + LANES;
-        self.sorted.clear();
-        self.sorted.resize((D + 1) * col, f64::INFINITY);
+        self.sorted.resize((D + 1) * col, 0.0);
         {
             let (pos, hs) = self.sorted.split_at_mut(D * col);
             for (c, column) in pos.chunks_mut(col).enumerate() {
@@ -328,6 +329,7 @@ impl NeighborList {
                     .par_iter_mut()
                     .zip(members.par_iter())
                     .for_each(|(v, &j)| *v = x[j as usize][c]);
+                column[n..].fill(f64::INFINITY);
             }
             hs[..n]
                 .par_iter_mut()
@@ -419,9 +421,6 @@ impl NeighborList {
         Self::from_lists(&lists)
     }
 }
-
-/// The mask of a row runs over whole vectors of this many candidates.
-const LANES: usize = 8;
 
 /// For each range (lo, hi) of the candidates in cell order, one after the other, each
 /// padded to whole vectors of LANES: keep = 1 where the candidate (at pos[.][k], with h

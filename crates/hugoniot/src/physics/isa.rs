@@ -15,6 +15,12 @@
 use std::sync::atomic::{AtomicU8, Ordering};
 use std::sync::OnceLock;
 
+/// The lanes of the fixed-order partial sums of both passes, and of the neighbour mask: pair
+/// q of a chunk goes into sum q mod LANES, and the sums are added in lane order at the end.
+/// The order is fixed, so the result depends neither on the vector width the CPU has nor on
+/// the thread count. 8 f64 fill one AVX-512 register.
+pub const LANES: usize = 8;
+
 /// An instruction set the lane loops are compiled for, in increasing width (`isa` compares
 /// them by this order).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -1,6 +1,6 @@
 //! Pass 1: correction matrix, density rate, velocity gradient, XSPH.
 
-use super::isa::lane_dispatch;
+use super::isa::{lane_dispatch, LANES};
 use super::momentum_energy::CHUNK;
 use super::{Rates, SphParams};
 use crate::kernel::Kernel;
@@ -186,10 +186,8 @@ struct Lanes<const D: usize> {
     sm: [[[f64; W]; D]; D],
 }
 
-/// Lanes of the partial sums: the pairs of a chunk are summed in W interleaved sums (pair q
-/// into sum q mod W), added up in lane order at the end. The order is fixed, so the result
-/// does not depend on the vector width the CPU has or on the thread count.
-const W: usize = 8;
+/// The partial sums, lane by lane (see `LANES`).
+const W: usize = LANES;
 
 impl<const D: usize> Lanes<D> {
     fn new() -> Box<Self> {

@@ -1,6 +1,6 @@
 //! Pass 2: acceleration and energy rate (PHYSICS.md section 2, seed 000 eq. 12-15).
 
-use super::isa::lane_dispatch;
+use super::isa::{lane_dispatch, LANES};
 use super::monaghan_viscosity::pi_ij;
 use super::{Rates, SphParams};
 use crate::kernel::Kernel;
@@ -187,10 +187,8 @@ struct Lanes<const D: usize> {
     sde: [f64; W],
 }
 
-/// Lanes of the partial sums: pair q of a chunk goes into sum q mod W, and the W sums are
-/// added up in lane order at the end. The order is fixed, so the result depends neither on
-/// the vector width the CPU has nor on the thread count.
-const W: usize = 8;
+/// The partial sums, lane by lane (see `LANES`).
+const W: usize = LANES;
 
 impl<const D: usize> Lanes<D> {
     fn new(alpha: f64, beta: f64) -> Box<Self> {
