@@ -571,6 +571,10 @@ fn print_summary(s: &RunSummary) {
     println!("  particle-steps/s    {:.3e}", s.particle_steps_per_second);
     println!("  mean neighbours     {:.1}", s.mean_neighbours);
     println!(
+        "  neighbour searches  {} (the other steps reused the Verlet skin's candidates)",
+        s.neighbour_searches
+    );
+    println!(
         "  energy error        {:.3e} of the initial kinetic energy",
         s.energy_error
     );

@@ -1,5 +1,7 @@
 //! Dimension in one place: small fixed-size vector and matrix helpers over `[f64; D]`.
 
+use rayon::iter::ParallelIterator;
+
 /// A D-vector (position, velocity, acceleration).
 pub type Vector<const D: usize> = [f64; D];
 /// A DxD matrix, row-major: `m[a][b]`.
@@ -31,6 +33,25 @@ pub fn dot<const D: usize>(a: &Vector<D>, b: &Vector<D>) -> f64 {
 #[inline(always)]
 pub fn norm2<const D: usize>(a: &Vector<D>) -> f64 {
     dot(a, a)
+}
+
+/// The diagonal of the box that bounds the vectors (0 for none; NaN components are
+/// skipped, as `f64::min` and `f64::max` skip them). In parallel.
+pub fn spread<const D: usize>(items: impl ParallelIterator<Item = Vector<D>>) -> f64 {
+    let none = || ([f64::INFINITY; D], [f64::NEG_INFINITY; D]);
+    let merge = |a: ([f64; D], [f64; D]), b: ([f64; D], [f64; D])| {
+        (
+            std::array::from_fn(|k| a.0[k].min(b.0[k])),
+            std::array::from_fn(|k| a.1[k].max(b.1[k])),
+        )
+    };
+    let (lo, hi) = items
+        .fold(none, |a, u| merge(a, (u, u)))
+        .reduce(none, merge);
+    (0..D)
+        .map(|k| (hi[k] - lo[k]).max(0.0).powi(2))
+        .sum::<f64>()
+        .sqrt()
 }
 
 #[inline(always)]

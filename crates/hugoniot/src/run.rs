@@ -162,6 +162,9 @@ pub struct RunSummary {
     pub particle_steps_per_second: f64,
     pub mean_neighbours: f64,
     pub pair_interactions_per_second: f64,
+    /// Neighbour searches of the cells in this process (the other steps filtered the
+    /// candidates of the Verlet skin), with the one at t = 0 or at the resume.
+    pub neighbour_searches: u64,
     /// (E_total(end) - E_total(0)) / E_kinetic(0).
     pub energy_error: f64,
     pub max_pressure: f64,
@@ -972,6 +975,7 @@ fn run_dim<const D: usize>(
         particle_steps_per_second: pss,
         mean_neighbours: mean_nb,
         pair_interactions_per_second: pss * mean_nb,
+        neighbour_searches: sim.neighbors.update_counts().1,
         energy_error: ctr.energy_error,
         max_pressure: ctr.extremes[0],
         max_pressure_time: ctr.extremes[1],
@@ -1002,6 +1006,7 @@ fn summary_json(sc: &crate::scenario::Scenario, s: &RunSummary) -> serde_json::V
         "particle_steps_per_second": s.particle_steps_per_second,
         "mean_neighbours": s.mean_neighbours,
         "pair_interactions_per_second": s.pair_interactions_per_second,
+        "neighbour_searches": s.neighbour_searches,
         "energy_error": s.energy_error,
         "max_pressure": s.max_pressure,
         "max_pressure_time": s.max_pressure_time,

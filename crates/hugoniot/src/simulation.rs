@@ -66,6 +66,12 @@ pub struct Simulation<const D: usize> {
     /// contact spring keeps its stiffness while the particle compresses and gives back
     /// exactly the energy it took.
     contact_speed: Vec<f64>,
+    /// The Verlet skin of the neighbour search, as a fraction of the largest support (0: a
+    /// new search every evaluation).
+    pub neighbour_skin: f64,
+    /// The step `advance` is taking (0 outside it): the skin is used only when the
+    /// particles' relative speeds let it last a few steps of this size.
+    step_dt: f64,
     /// Wall-clock seconds per stage of `evaluate` and `advance` since `new` (the output
     /// stage stays 0 here: `run::run` adds it). Timing only; reset it freely.
     pub stage_times: StageTimes,
@@ -132,6 +138,8 @@ impl<const D: usize> Simulation<D> {
             contact_stiffness: Vec::new(),
             contact_speed: Vec::new(),
             stage_times: StageTimes::default(),
+            neighbour_skin: sc.sph.neighbour_skin,
+            step_dt: 0.0,
         };
         if let ViscositySwitch::MorrisMonaghan { .. } = sim.params.viscosity.switch {
             // Start at the full alpha: the first contact is damped as without the switch.
@@ -295,8 +303,9 @@ impl<const D: usize> Simulation<D> {
             }
             self.rates.wall_ghost_start = start;
         }
+        let skin = self.skin_this_step(n);
         self.neighbors
-            .rebuild(&self.particles.x, &self.particles.h, n);
+            .update(&self.particles.x, &self.particles.h, n, skin);
         self.stage_times.neighbours += clock.lap();
         kinematics(
             &self.particles,
@@ -371,6 +380,28 @@ impl<const D: usize> Simulation<D> {
         self.stage_times.pass2 += clock.lap();
     }
 
+    /// The skin for this evaluation's neighbour search: `neighbour_skin` when the spread of
+    /// the particle velocities lets the skin last at least
+    /// `MIN_REUSE` steps of `step_dt`, else 0. A function of the state and the step only, so
+    /// that a resumed run makes the same choices (and so gets the same lists).
+    fn skin_this_step(&self, n: usize) -> f64 {
+        // Below this the wider search, the sort and the filters cost about what the
+        // searches saved do (impact-3d: a search every 2.6 steps, no faster).
+        const MIN_REUSE: f64 = 8.0;
+        let skin = self.neighbour_skin;
+        if !(skin > 0.0 && self.step_dt > 0.0) || n == 0 {
+            return 0.0;
+        }
+        let spread = crate::math::spread(self.particles.v[..n].par_iter().copied());
+        let h_max = self.particles.h[..n].iter().cloned().fold(0.0, f64::max);
+        let reach = skin * crate::kernel::SUPPORT * h_max;
+        if spread * self.step_dt * MIN_REUSE <= reach {
+            skin
+        } else {
+            0.0
+        }
+    }
+
     /// Energies of the particles, with the energy given to the walls.
     pub fn energies(&self) -> crate::diagnostics::Energies {
         let mut e = crate::diagnostics::energies(&self.particles, &self.materials);
@@ -420,7 +451,9 @@ impl<const D: usize> Simulation<D> {
                 .collect::<Vec<_>>()
         };
         self.stage_times.integration += clock.lap();
+        self.step_dt = dt;
         self.evaluate();
+        self.step_dt = 0.0;
         clock.lap(); // evaluate timed its own stages
         integrate::kick(&mut self.particles, &self.rates, dt, sum, &self.half);
         if !self.walls.is_empty() {

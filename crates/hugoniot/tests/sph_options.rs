@@ -67,3 +67,81 @@ fn xsph_reaches_the_plateau_and_conserves_momentum() {
     );
     println!("xsph = 0.5: plateau {:+.4}%", err * 100.0);
 }
+
+/// A small 2D Taylor bar at 200 m/s on a wall, with the fixed step of the peer benchmark
+/// (bench/peers): the particles move 0.03% of h a step, so the Verlet skin lasts long.
+fn taylor_bar(skin: f64, contact: &str) -> String {
+    format!(
+        r#"
+title = "skin check"
+dimension = 2
+[time]
+end = 3.0e-7
+cfl = 0.3
+dt_max = 1.0e-9
+[sph]
+h_factor = 2.0
+viscosity = {{ alpha = 0.5, beta = 0.5, eta = 0.1 }}
+xsph = 0.5
+neighbour_skin = {skin}
+[materials.steel]
+density = 7850.0
+eos = {{ model = "mie_gruneisen", c0 = 3630.0, s = 1.8, gamma0 = 1.81 }}
+strength = {{ model = "elastic_perfectly_plastic", shear_modulus = 8.0e10, yield_stress = 6.0e8 }}
+[[bodies]]
+name = "bar"
+material = "steel"
+shape = {{ box = {{ min = [-2.0e-3, 0.4e-3], max = [2.0e-3, 8.4e-3] }} }}
+spacing = 4.0e-4
+velocity = [0.0, -200.0]
+[[walls]]
+name = "plate"
+point = [0.0, 0.0]
+normal = [0.0, 1.0]
+contact = {{ model = "{contact}" }}
+[output]
+directory = "unused"
+"#
+    )
+}
+
+#[test]
+fn the_verlet_skin_changes_only_round_off() {
+    // "repulsive": no ghosts; "mirror": ghosts, searched every step beside the skin.
+    for contact in ["repulsive", "mirror"] {
+        let mut sims: Vec<Simulation<2>> = [0.0, 0.1]
+            .iter()
+            .map(|&s| Simulation::<2>::new(&load(&taylor_bar(s, contact))).unwrap())
+            .collect();
+        for sim in sims.iter_mut() {
+            advance_to(sim, 3.0e-7);
+        }
+        let (a, b) = (&sims[0], &sims[1]);
+        assert_eq!(a.steps, b.steps);
+        let (updates, searches) = b.neighbors.update_counts();
+        assert_eq!(updates, a.neighbors.update_counts().0);
+        assert_eq!(
+            a.neighbors.update_counts().1,
+            updates,
+            "no skin: a search each time"
+        );
+        assert!(
+            searches * 10 < updates,
+            "{contact}: {searches} searches in {updates} updates with the skin"
+        );
+        // The same neighbours (in another order), so the same state to round-off.
+        for i in 0..a.particles.len() {
+            let mut la = a.neighbors.of(i).to_vec();
+            let mut lb = b.neighbors.of(i).to_vec();
+            la.sort_unstable();
+            lb.sort_unstable();
+            assert_eq!(la.len(), lb.len(), "{contact}: particle {i}");
+            for k in 0..2 {
+                let (xa, xb) = (a.particles.x[i][k], b.particles.x[i][k]);
+                assert!((xa - xb).abs() < 1e-12, "{contact}: x of {i}: {xa} {xb}");
+                let (va, vb) = (a.particles.v[i][k], b.particles.v[i][k]);
+                assert!((va - vb).abs() < 1e-6, "{contact}: v of {i}: {va} {vb}");
+            }
+        }
+    }
+}

@@ -19,6 +19,24 @@ pub struct Kernel {
 /// The support radius in units of h.
 pub const SUPPORT: f64 = 2.0;
 
+/// `$run(kind, dim, args...)` with the kernel's kind and dimension as constants, matched
+/// here once, so that `shape_of` is straight arithmetic inside the loop `$run` holds.
+macro_rules! by_shape {
+    ($k:expr, $run:ident($($arg:expr),*)) => {
+        match ($k.kind, $k.dim) {
+            (KernelKind::CubicSpline, 1) => $run(KernelKind::CubicSpline, 1, $($arg),*),
+            (KernelKind::CubicSpline, 2) => $run(KernelKind::CubicSpline, 2, $($arg),*),
+            (KernelKind::CubicSpline, _) => $run(KernelKind::CubicSpline, 3, $($arg),*),
+            (KernelKind::WendlandC2, 1) => $run(KernelKind::WendlandC2, 1, $($arg),*),
+            (KernelKind::WendlandC2, 2) => $run(KernelKind::WendlandC2, 2, $($arg),*),
+            (KernelKind::WendlandC2, _) => $run(KernelKind::WendlandC2, 3, $($arg),*),
+            (KernelKind::WendlandC4, 1) => $run(KernelKind::WendlandC4, 1, $($arg),*),
+            (KernelKind::WendlandC4, 2) => $run(KernelKind::WendlandC4, 2, $($arg),*),
+            (KernelKind::WendlandC4, _) => $run(KernelKind::WendlandC4, 3, $($arg),*),
+        }
+    };
+}
+
 impl Kernel {
     pub fn new(kind: KernelKind, dim: usize) -> Kernel {
         let sigma = match (kind, dim) {
@@ -144,38 +162,44 @@ impl Kernel {
         }
     }
 
-    /// `grad_over_r` of many pairs: out[k] = grad_over_r(r[k], inv_h[k]), bit for bit, over
-    /// the shortest of the three slices. The kind and dimension are matched once, outside
-    /// the loop, so that the loop is straight arithmetic the compiler vectorises.
+    /// `grad_over_r` of many pairs, with 1/r given too (the pair loops get every reciprocal
+    /// of a pair from one division): out[k] = sigma inv_h^(d+1) f'(r inv_h) inv_r, 0 where
+    /// r = 0 (inv_r is then ignored), over the shortest of the slices. The kind and
+    /// dimension are matched once, outside the loop, so that the loop is straight
+    /// arithmetic the compiler vectorises.
     #[inline(always)]
-    pub fn grad_over_r_lanes(&self, r: &[f64], inv_h: &[f64], out: &mut [f64]) {
+    pub fn grad_over_r_lanes(&self, r: &[f64], inv_h: &[f64], inv_r: &[f64], out: &mut [f64]) {
         #[inline(always)]
-        fn run(kind: KernelKind, dim: i32, sigma: f64, r: &[f64], inv_h: &[f64], out: &mut [f64]) {
-            for ((o, &r), &ih) in out.iter_mut().zip(r).zip(inv_h) {
+        fn run(
+            kind: KernelKind,
+            dim: i32,
+            sigma: f64,
+            r: &[f64],
+            inv_h: &[f64],
+            inv_r: &[f64],
+            out: &mut [f64],
+        ) {
+            for (((o, &r), &ih), &ir) in out.iter_mut().zip(r).zip(inv_h).zip(inv_r) {
                 let norm = sigma * Kernel::pow(ih, dim + 1);
-                let g = norm * Kernel::shape_of(kind, dim, r * ih).1 / r;
+                let g = norm * Kernel::shape_of(kind, dim, r * ih).1 * ir;
                 *o = if r > 0.0 { g } else { 0.0 };
             }
         }
         let s = self.sigma;
-        match (self.kind, self.dim) {
-            (KernelKind::CubicSpline, 1) => run(KernelKind::CubicSpline, 1, s, r, inv_h, out),
-            (KernelKind::CubicSpline, 2) => run(KernelKind::CubicSpline, 2, s, r, inv_h, out),
-            (KernelKind::CubicSpline, _) => run(KernelKind::CubicSpline, 3, s, r, inv_h, out),
-            (KernelKind::WendlandC2, 1) => run(KernelKind::WendlandC2, 1, s, r, inv_h, out),
-            (KernelKind::WendlandC2, 2) => run(KernelKind::WendlandC2, 2, s, r, inv_h, out),
-            (KernelKind::WendlandC2, _) => run(KernelKind::WendlandC2, 3, s, r, inv_h, out),
-            (KernelKind::WendlandC4, 1) => run(KernelKind::WendlandC4, 1, s, r, inv_h, out),
-            (KernelKind::WendlandC4, 2) => run(KernelKind::WendlandC4, 2, s, r, inv_h, out),
-            (KernelKind::WendlandC4, _) => run(KernelKind::WendlandC4, 3, s, r, inv_h, out),
-        }
+        by_shape!(self, run(s, r, inv_h, inv_r, out))
     }
 
-    /// W and (dW/dr)/r of many pairs, bit for bit `w_and_dw(r[k], h[k])` with the
-    /// gradient factor dW/dr / r (0 at r = 0), over the shortest of the slices; matched
-    /// once outside the loop like `grad_over_r_lanes`.
+    /// W and (dW/dr)/r of many pairs from r, 1/h and 1/r (see `grad_over_r_lanes`; the
+    /// gradient factor is 0 at r = 0), over the shortest of the slices.
     #[inline(always)]
-    pub fn w_and_grad_over_r_lanes(&self, r: &[f64], h: &[f64], w: &mut [f64], f: &mut [f64]) {
+    pub fn w_and_grad_over_r_lanes(
+        &self,
+        r: &[f64],
+        inv_h: &[f64],
+        inv_r: &[f64],
+        w: &mut [f64],
+        f: &mut [f64],
+    ) {
         #[inline(always)]
         #[allow(clippy::too_many_arguments)]
         fn run(
@@ -183,31 +207,21 @@ impl Kernel {
             dim: i32,
             sigma: f64,
             r: &[f64],
-            h: &[f64],
+            inv_h: &[f64],
+            inv_r: &[f64],
             w: &mut [f64],
             f: &mut [f64],
         ) {
-            for (((wo, fo), &r), &h) in w.iter_mut().zip(f.iter_mut()).zip(r).zip(h) {
-                let inv_h = 1.0 / h;
-                let norm = sigma * Kernel::pow(inv_h, dim);
-                let (s, ds) = Kernel::shape_of(kind, dim, r * inv_h);
-                let dw = norm * inv_h * ds;
+            let pairs = w.iter_mut().zip(f.iter_mut()).zip(r).zip(inv_h).zip(inv_r);
+            for ((((wo, fo), &r), &ih), &ir) in pairs {
+                let norm = sigma * Kernel::pow(ih, dim);
+                let (s, ds) = Kernel::shape_of(kind, dim, r * ih);
                 *wo = norm * s;
-                *fo = if r > 0.0 { dw / r } else { 0.0 };
+                *fo = if r > 0.0 { norm * ih * ds * ir } else { 0.0 };
             }
         }
         let s = self.sigma;
-        match (self.kind, self.dim) {
-            (KernelKind::CubicSpline, 1) => run(KernelKind::CubicSpline, 1, s, r, h, w, f),
-            (KernelKind::CubicSpline, 2) => run(KernelKind::CubicSpline, 2, s, r, h, w, f),
-            (KernelKind::CubicSpline, _) => run(KernelKind::CubicSpline, 3, s, r, h, w, f),
-            (KernelKind::WendlandC2, 1) => run(KernelKind::WendlandC2, 1, s, r, h, w, f),
-            (KernelKind::WendlandC2, 2) => run(KernelKind::WendlandC2, 2, s, r, h, w, f),
-            (KernelKind::WendlandC2, _) => run(KernelKind::WendlandC2, 3, s, r, h, w, f),
-            (KernelKind::WendlandC4, 1) => run(KernelKind::WendlandC4, 1, s, r, h, w, f),
-            (KernelKind::WendlandC4, 2) => run(KernelKind::WendlandC4, 2, s, r, h, w, f),
-            (KernelKind::WendlandC4, _) => run(KernelKind::WendlandC4, 3, s, r, h, w, f),
-        }
+        by_shape!(self, run(s, r, inv_h, inv_r, w, f))
     }
 
     /// grad_i W(x_ij, h): `grad_over_r` times x_ij (0 at r = 0).

@@ -213,8 +213,9 @@ impl<const D: usize> CellGrid<D> {
     }
 }
 
-/// Particles per block of the neighbour lists.
-const BLOCK: usize = 512;
+/// Particles per block of the neighbour lists (the unit of parallel work of a search: small
+/// enough that a case of a thousand particles keeps two threads busy).
+const BLOCK: usize = 128;
 
 /// Neighbour lists, block by block: the lists of particles `b BLOCK .. (b + 1) BLOCK` lie
 /// back to back in `blocks[b]`, and particle i's list starts at `starts[i + i / BLOCK]` of
@@ -228,6 +229,49 @@ pub struct NeighborList {
     blocks: Vec<Vec<u32>>,
     starts: Vec<u32>,
     n: usize,
+    /// The candidate lists `update` filters, when it keeps a skin.
+    skin: Option<Box<Skin>>,
+    /// Updates, and those that searched the cells (statistics).
+    updates: u64,
+    searches: u64,
+}
+
+/// A Verlet skin: candidate lists of the pairs within the support plus `delta`, at the
+/// positions and h of their build. While every particle has moved, relative to every other,
+/// by less than what `delta` leaves after the growth of h, each neighbour list is among its
+/// candidates, and a step only filters them.
+#[derive(Debug, Clone, Default)]
+struct Skin {
+    /// The candidates, each particle's sorted by index.
+    lists: NeighborList,
+    /// Positions (D per particle) and h at the build.
+    x_ref: Vec<f64>,
+    h_ref: Vec<f64>,
+    delta: f64,
+}
+
+impl Skin {
+    /// Whether the candidates still hold every neighbour pair of (x, h): a pair now within
+    /// SUPPORT h_ij was, at the build, within SUPPORT h_ij_ref + SUPPORT dh + |dx_i - dx_j|,
+    /// with dh the largest growth of an h and |dx_i - dx_j| at most the diagonal of the box
+    /// that bounds every displacement (a body moving as a whole costs nothing).
+    fn covers<const D: usize>(&self, x: &[[f64; D]], h: &[f64]) -> bool {
+        if self.h_ref.len() != h.len() || self.x_ref.len() != D * x.len() {
+            return false;
+        }
+        let moved = crate::math::spread(
+            x.par_iter()
+                .zip(self.x_ref.par_chunks(D))
+                .map(|(p, r)| -> [f64; D] { std::array::from_fn(|k| p[k] - r[k]) }),
+        );
+        let grow = h
+            .par_iter()
+            .zip(self.h_ref.par_iter())
+            .map(|(&h, &r)| h - r)
+            .reduce(|| 0.0, f64::max);
+        // (A NaN position is skipped here; `check_state` stops the run after the step.)
+        moved + SUPPORT * grow <= self.delta
+    }
 }
 
 /// Two lists are equal when every particle has the same neighbours in the same order (the
@@ -244,6 +288,12 @@ impl NeighborList {
         let b = i / BLOCK;
         let k = i + b;
         &self.blocks[b][self.starts[k] as usize..self.starts[k + 1] as usize]
+    }
+
+    /// (updates, searches): how many `update` calls there were, and how many of them
+    /// searched the cells (the others filtered the candidates of the skin).
+    pub fn update_counts(&self) -> (u64, u64) {
+        (self.updates, self.searches)
     }
 
     /// Number of particles with a list.
@@ -270,52 +320,61 @@ impl NeighborList {
     /// As `build`, into the buffers of the last build. Blocks are filled in parallel, each
     /// in particle order: the lists do not depend on the thread count.
     pub fn rebuild<const D: usize>(&mut self, x: &[[f64; D]], h: &[f64], n_query: usize) {
+        self.skin = None;
+        self.rebuild_with(x, h, n_query, 0.0);
+    }
+
+    /// The lists of the pairs within the support plus `delta` (>= 0).
+    fn rebuild_with<const D: usize>(
+        &mut self,
+        x: &[[f64; D]],
+        h: &[f64],
+        n_query: usize,
+        delta: f64,
+    ) {
         let h_max = h.iter().cloned().fold(0.0f64, f64::max);
-        let cell = (0.5 * SUPPORT * h_max).max(f64::MIN_POSITIVE);
+        let cell = (0.5 * (SUPPORT * h_max + delta)).max(f64::MIN_POSITIVE);
         let grid = CellGrid::with_reach(x, cell, 2);
-        let nblocks = n_query.div_ceil(BLOCK);
         self.n = n_query;
-        self.blocks.resize_with(nblocks, Vec::new);
-        self.starts.resize(n_query + nblocks, 0);
         if grid.is_dense() {
-            self.rebuild_dense(&grid, x, h);
+            self.rebuild_dense(&grid, x, h, delta);
             return;
         }
-        self.blocks
-            .par_iter_mut()
-            .zip(self.starts.par_chunks_mut(BLOCK + 1))
-            .enumerate()
-            .for_each(|(b, (idx, starts))| {
-                idx.clear();
-                let first = b * BLOCK;
-                let last = ((b + 1) * BLOCK).min(n_query);
-                for i in first..last {
-                    starts[i - first] = idx.len() as u32;
-                    let xi = x[i];
-                    let hi = h[i];
-                    // No pair is farther than this: most candidates are turned away on
-                    // the distance alone, before h_j is read.
-                    let reach = SUPPORT * 0.5 * (hi + h_max);
-                    let reach2 = reach * reach;
-                    grid.for_each_candidate(&xi, |j| {
-                        let r2 = dist2(&xi, &x[j]);
-                        if r2 < reach2 && j != i {
-                            let support = SUPPORT * 0.5 * (hi + h[j]);
-                            if r2 < support * support {
-                                idx.push(j as u32);
-                            }
+        fill(
+            &mut self.blocks,
+            &mut self.starts,
+            n_query,
+            |_: &mut (), i, idx| {
+                let xi = x[i];
+                let hi = h[i];
+                // No pair is farther than this: most candidates are turned away on the distance
+                // alone, before h_j is read.
+                let reach = SUPPORT * 0.5 * (hi + h_max) + delta;
+                let reach2 = reach * reach;
+                grid.for_each_candidate(&xi, |j| {
+                    let r2 = dist2(&xi, &x[j]);
+                    if r2 < reach2 && j != i {
+                        let support = SUPPORT * 0.5 * (hi + h[j]) + delta;
+                        if r2 < support * support {
+                            idx.push(j as u32);
                         }
-                    });
-                }
-                starts[last - first] = idx.len() as u32;
-            });
+                    }
+                });
+            },
+        );
     }
 
     /// `rebuild` over a dense cell table. Positions and h are first copied in the table's
     /// order (structure of arrays), so each row of candidate cells is a contiguous range:
     /// the distance test of a whole row runs as one vectorised loop into a mask, and the
     /// neighbours are then picked out without a branch. Same lists, same order.
-    fn rebuild_dense<const D: usize>(&mut self, grid: &CellGrid<D>, x: &[[f64; D]], h: &[f64]) {
+    fn rebuild_dense<const D: usize>(
+        &mut self,
+        grid: &CellGrid<D>,
+        x: &[[f64; D]],
+        h: &[f64],
+        delta: f64,
+    ) {
         let members = grid.members();
         let n = members.len();
         // Each column padded with LANES entries far away, so that the mask of a row can
@@ -341,48 +400,127 @@ impl NeighborList {
         let pos: [&[f64]; D] = std::array::from_fn(|c| &sorted[c * col..(c + 1) * col]);
         let hs = &sorted[D * col..(D + 1) * col];
         let n_query = self.n;
+        let (blocks, starts) = (&mut self.blocks, &mut self.starts);
+        fill(blocks, starts, n_query, |rc: &mut RowCache, i, idx| {
+            let xi = x[i];
+            let hi = h[i];
+            // Particles in index order mostly follow each other through a cell, so the rows
+            // of the last one are usually still right.
+            let key = grid.cell_key(&xi);
+            if key != rc.cell || rc.ranges.is_empty() {
+                grid.candidate_ranges(&xi, &mut rc.ranges);
+                rc.cell = key;
+            }
+            let total: usize = rc
+                .ranges
+                .iter()
+                .map(|&(lo, hi)| (hi - lo).div_ceil(LANES) * LANES)
+                .sum();
+            rc.keep.resize(total, 0);
+            mask_isa::<D>(&xi, hi, delta, &pos, hs, &rc.ranges, &mut rc.keep);
+            let mut end = idx.len();
+            idx.resize(end + total, 0);
+            let mut o = 0;
+            for &(lo, hi_end) in &rc.ranges {
+                for (&j, &k) in members[lo..hi_end].iter().zip(&rc.keep[o..]) {
+                    idx[end] = j;
+                    end += (k & (j != i as u32) as u8) as usize;
+                }
+                o += (hi_end - lo).div_ceil(LANES) * LANES;
+            }
+            idx.truncate(end);
+        });
+    }
+
+    /// The lists of `rebuild`, through a Verlet skin of `skin` times the largest support:
+    /// the pairs of the first `n_query` particles within the support plus that skin
+    /// (candidates) are searched again only when those particles have moved (or their h
+    /// grown) by more than the skin allows since the last search; a step otherwise filters
+    /// the candidates. The ghosts (the positions after `n_query`) are new at every
+    /// evaluation: they are searched each time, and follow the particles in each list.
+    /// With `skin` = 0, exactly `rebuild`. Returns whether the candidates were searched.
+    ///
+    /// The lists do not depend on when the candidates were found, nor on the skin (the
+    /// particles in index order, then the ghosts in the order of their own cell list), so a
+    /// run resumed from a checkpoint, which keeps no candidates, gets the same lists.
+    pub fn update<const D: usize>(
+        &mut self,
+        x: &[[f64; D]],
+        h: &[f64],
+        n_query: usize,
+        skin: f64,
+    ) -> bool {
+        self.updates += 1;
+        if skin.is_nan() || skin <= 0.0 {
+            // Candidates found earlier stay: they may serve again when the skin does.
+            let kept = self.skin.take();
+            self.rebuild(x, h, n_query);
+            self.skin = kept;
+            self.searches += 1;
+            return true;
+        }
+        let (xr, hr) = (&x[..n_query], &h[..n_query]);
+        let mut sk = self.skin.take().unwrap_or_default();
+        let searched = !(sk.lists.n == n_query && sk.covers(xr, hr));
+        if searched {
+            self.searches += 1;
+            let h_max = hr.iter().cloned().fold(0.0f64, f64::max);
+            sk.delta = skin * SUPPORT * h_max;
+            sk.lists.rebuild_with(xr, hr, n_query, sk.delta);
+            sk.lists.sort_each();
+            sk.x_ref.clear();
+            sk.x_ref.extend(xr.iter().flatten());
+            sk.h_ref.clear();
+            sk.h_ref.extend_from_slice(hr);
+        }
+        let ghosts = Ghosts::new(x, h, n_query);
+        self.filter(&sk.lists, x, h, ghosts.as_ref());
+        self.skin = Some(sk);
+        searched
+    }
+
+    /// Sort every particle's list by index.
+    fn sort_each(&mut self) {
         self.blocks
             .par_iter_mut()
-            .zip(self.starts.par_chunks_mut(BLOCK + 1))
-            .enumerate()
-            .for_each(|(b, (idx, starts))| {
-                idx.clear();
-                let mut keep: Vec<u8> = Vec::new();
-                let mut ranges: Vec<(usize, usize)> = Vec::new();
-                let mut cell = u64::MAX;
-                let first = b * BLOCK;
-                let last = ((b + 1) * BLOCK).min(n_query);
-                for i in first..last {
-                    starts[i - first] = idx.len() as u32;
-                    let xi = x[i];
-                    let hi = h[i];
-                    // Particles in index order mostly follow each other through a cell, so
-                    // the rows of the last one are usually still right.
-                    let key = grid.cell_key(&xi);
-                    if key != cell {
-                        grid.candidate_ranges(&xi, &mut ranges);
-                        cell = key;
-                    }
-                    let total: usize = ranges
-                        .iter()
-                        .map(|&(lo, hi)| (hi - lo).div_ceil(LANES) * LANES)
-                        .sum();
-                    keep.resize(total, 0);
-                    mask_isa::<D>(&xi, hi, &pos, hs, &ranges, &mut keep);
-                    let mut end = idx.len();
-                    idx.resize(end + total, 0);
-                    let mut o = 0;
-                    for &(lo, hi_end) in &ranges {
-                        for (&j, &k) in members[lo..hi_end].iter().zip(&keep[o..]) {
-                            idx[end] = j;
-                            end += (k & (j != i as u32) as u8) as usize;
-                        }
-                        o += (hi_end - lo).div_ceil(LANES) * LANES;
-                    }
-                    idx.truncate(end);
+            .zip(self.starts.par_chunks(BLOCK + 1))
+            .for_each(|(idx, starts)| {
+                for w in starts.windows(2) {
+                    idx[w[0] as usize..w[1] as usize].sort_unstable();
                 }
-                starts[last - first] = idx.len() as u32;
             });
+    }
+
+    /// These lists: the pairs of `candidates` within the support, in the candidates' order,
+    /// then those with the ghosts.
+    fn filter<const D: usize>(
+        &mut self,
+        candidates: &NeighborList,
+        x: &[[f64; D]],
+        h: &[f64],
+        ghosts: Option<&Ghosts<D>>,
+    ) {
+        self.n = candidates.n;
+        fill(
+            &mut self.blocks,
+            &mut self.starts,
+            self.n,
+            |keep: &mut Vec<u8>, i, idx| {
+                let cand = candidates.of(i);
+                keep.resize(cand.len(), 0);
+                near_isa::<D>(&x[i], h[i], x, h, cand, keep);
+                let mut end = idx.len();
+                idx.resize(end + cand.len(), 0);
+                for (&j, &k) in cand.iter().zip(keep.iter()) {
+                    idx[end] = j;
+                    end += k as usize;
+                }
+                idx.truncate(end);
+                if let Some(g) = ghosts {
+                    g.search(&x[i], h[i], x, h, idx);
+                }
+            },
+        );
     }
 
     /// Lists given whole (sorted or not), in the same layout.
@@ -394,6 +532,9 @@ impl NeighborList {
             blocks: vec![Vec::new(); nblocks],
             starts: Vec::with_capacity(n + nblocks),
             n,
+            skin: None,
+            updates: 0,
+            searches: 0,
         };
         for (b, chunk) in lists.chunks(BLOCK).enumerate() {
             for l in chunk {
@@ -424,12 +565,13 @@ impl NeighborList {
 
 /// For each range (lo, hi) of the candidates in cell order, one after the other, each
 /// padded to whole vectors of LANES: keep = 1 where the candidate (at pos[.][k], with h
-/// hs[k]) is within the support of the particle at xi with h hi, else 0. Branch-free and
+/// hs[k]) is within the support, plus delta, of the particle at xi with h hi, else 0. Branch-free and
 /// vectorised; `keep` holds the padded total.
 #[inline(always)]
 fn mask<const D: usize>(
     xi: &[f64; D],
     hi: f64,
+    delta: f64,
     pos: &[&[f64]; D],
     hs: &[f64],
     ranges: &[(usize, usize)],
@@ -449,7 +591,7 @@ fn mask<const D: usize>(
                     let d = xi[c] - p[c][k];
                     r2 += d * d;
                 }
-                let support = SUPPORT * 0.5 * (hi + h[k]);
+                let support = SUPPORT * 0.5 * (hi + h[k]) + delta;
                 out[k] = (r2 < support * support) as u8;
             }
             o += LANES;
@@ -461,11 +603,146 @@ crate::physics::isa::lane_dispatch! {
     fn mask_isa<const D: usize>(
         xi: &[f64; D],
         hi: f64,
+        delta: f64,
         pos: &[&[f64]; D],
         hs: &[f64],
         ranges: &[(usize, usize)],
         keep: &mut [u8],
     ) => mask
+}
+
+/// Fill the lists of particles 0..n_query, block by block in parallel: `add(scratch, i, out)`
+/// appends particle i's neighbours to `out` (its block's buffer); each block starts with a
+/// fresh `S::default()` scratch. Any thread count gives the same lists.
+fn fill<S: Default>(
+    blocks: &mut Vec<Vec<u32>>,
+    starts: &mut Vec<u32>,
+    n_query: usize,
+    add: impl Fn(&mut S, usize, &mut Vec<u32>) + Sync,
+) {
+    let nblocks = n_query.div_ceil(BLOCK);
+    blocks.resize_with(nblocks, Vec::new);
+    starts.resize(n_query + nblocks, 0);
+    blocks
+        .par_iter_mut()
+        .zip(starts.par_chunks_mut(BLOCK + 1))
+        .enumerate()
+        .for_each(|(b, (idx, starts))| {
+            idx.clear();
+            let mut scratch = S::default();
+            let first = b * BLOCK;
+            let last = ((b + 1) * BLOCK).min(n_query);
+            for i in first..last {
+                starts[i - first] = idx.len() as u32;
+                add(&mut scratch, i, idx);
+            }
+            starts[last - first] = idx.len() as u32;
+        });
+}
+
+/// A block's scratch in `rebuild_dense`: the candidate rows of the last cell, and the mask.
+#[derive(Default)]
+struct RowCache {
+    cell: u64,
+    ranges: Vec<(usize, usize)>,
+    keep: Vec<u8>,
+}
+
+/// The ghosts of one evaluation (positions `first..` of x) in a cell list of their own.
+struct Ghosts<const D: usize> {
+    first: usize,
+    grid: CellGrid<D>,
+    /// The box of the ghosts, widened by the largest support: no particle outside it has
+    /// a ghost neighbour.
+    lo: [f64; D],
+    hi: [f64; D],
+    h_max: f64,
+}
+
+impl<const D: usize> Ghosts<D> {
+    /// None when x has no positions after `first`.
+    fn new(x: &[[f64; D]], h: &[f64], first: usize) -> Option<Self> {
+        let g = &x[first..];
+        if g.is_empty() {
+            return None;
+        }
+        let h_max = h.iter().cloned().fold(0.0f64, f64::max);
+        let reach = SUPPORT * h_max;
+        let mut lo = [f64::INFINITY; D];
+        let mut hi = [f64::NEG_INFINITY; D];
+        for p in g {
+            for k in 0..D {
+                lo[k] = lo[k].min(p[k] - reach);
+                hi[k] = hi[k].max(p[k] + reach);
+            }
+        }
+        let cell = (0.5 * reach).max(f64::MIN_POSITIVE);
+        Some(Ghosts {
+            first,
+            grid: CellGrid::with_reach(g, cell, 2),
+            lo,
+            hi,
+            h_max,
+        })
+    }
+
+    /// Append to `out` the ghosts within the support of the particle at xi with h hi, in
+    /// the order of the ghosts' cell list.
+    fn search(&self, xi: &[f64; D], hi: f64, x: &[[f64; D]], h: &[f64], out: &mut Vec<u32>) {
+        if (0..D).any(|k| !(xi[k] >= self.lo[k] && xi[k] <= self.hi[k])) {
+            return;
+        }
+        let reach = SUPPORT * 0.5 * (hi + self.h_max);
+        let reach2 = reach * reach;
+        self.grid.for_each_candidate(xi, |g| {
+            let j = self.first + g;
+            let r2 = dist2(xi, &x[j]);
+            if r2 < reach2 {
+                let support = SUPPORT * 0.5 * (hi + h[j]);
+                if r2 < support * support {
+                    out.push(j as u32);
+                }
+            }
+        });
+    }
+}
+
+/// keep[k] = 1 where candidate cand[k] (< x.len(), h.len()) is within the support of the
+/// particle at xi with h hi, else 0: the test of `mask`, term by term, on gathered positions.
+#[inline(always)]
+fn near<const D: usize>(
+    xi: &[f64; D],
+    hi: f64,
+    x: &[[f64; D]],
+    h: &[f64],
+    cand: &[u32],
+    keep: &mut [u8],
+) {
+    let largest = cand.iter().copied().max().unwrap_or(0) as usize;
+    assert!(cand.is_empty() || largest < x.len().min(h.len()));
+    for (&j, k) in cand.iter().zip(keep.iter_mut()) {
+        let j = j as usize;
+        // SAFETY: j <= largest < x.len(), h.len() (checked above).
+        let (xj, hj) = unsafe { (x.get_unchecked(j), *h.get_unchecked(j)) };
+        let mut r2 = 0.0;
+        for c in 0..D {
+            let d = xi[c] - xj[c];
+            r2 += d * d;
+        }
+        let support = SUPPORT * 0.5 * (hi + hj);
+        *k = (r2 < support * support) as u8;
+    }
+}
+
+crate::physics::isa::lane_dispatch! {
+    fn near_isa<const D: usize>(
+        xi: &[f64; D],
+        hi: f64,
+        x: &[[f64; D]],
+        h: &[f64],
+        cand: &[u32],
+        keep: &mut [u8],
+    ) => near
 }
 
 #[inline(always)]
@@ -519,6 +796,72 @@ mod tests {
         check::<1>();
         check::<2>();
         check::<3>();
+    }
+
+    /// Sets equal to the brute-force lists, the particles first in index order.
+    fn same_sets<const D: usize>(nl: &NeighborList, x: &[[f64; D]], h: &[f64], n: usize) {
+        let slow = NeighborList::brute_force(x, h, n);
+        for i in 0..n {
+            let list = nl.of(i);
+            let real = list.iter().take_while(|&&j| (j as usize) < n).count();
+            assert!(list[..real].windows(2).all(|w| w[0] < w[1]), "particle {i}");
+            assert!(
+                list[real..].iter().all(|&j| j as usize >= n),
+                "particle {i}"
+            );
+            let mut a = list.to_vec();
+            a.sort_unstable();
+            assert_eq!(a, slow.of(i), "particle {i} in {D}D");
+        }
+    }
+
+    fn skin_check<const D: usize>() {
+        let (n, ghosts) = (500, 100);
+        let mut r = pseudo_random(usize::MAX, 11 + D as u64);
+        let mut x: Vec<[f64; D]> = (0..n + ghosts)
+            .map(|_| std::array::from_fn(|_| r.next().unwrap()))
+            .collect();
+        let h: Vec<f64> = (0..n + ghosts)
+            .map(|_| 0.03 + 0.04 * r.next().unwrap())
+            .collect();
+        let mut nl = NeighborList::default();
+        assert!(nl.update(&x, &h, n, 0.2), "the first update searches");
+        same_sets(&nl, &x, &h, n);
+        // Small random moves: the skin (0.2 of the largest support, 0.028) holds.
+        let mut moved = 0;
+        for _ in 0..4 {
+            for p in x.iter_mut() {
+                for c in p.iter_mut() {
+                    *c += 0.002 * (r.next().unwrap() - 0.5);
+                }
+            }
+            moved += 1;
+            assert!(
+                !nl.update(&x, &h, n, 0.2),
+                "searched again after {moved} small moves"
+            );
+            same_sets(&nl, &x, &h, n);
+            let mut fresh = NeighborList::default();
+            fresh.update(&x, &h, n, 0.2);
+            assert_eq!(
+                nl, fresh,
+                "the lists depend on when the candidates were found"
+            );
+        }
+        // A large move of one particle: searched again.
+        x[3][0] += 0.05;
+        assert!(nl.update(&x, &h, n, 0.2));
+        same_sets(&nl, &x, &h, n);
+        // No skin: exactly `rebuild`.
+        nl.update(&x, &h, n, 0.0);
+        assert_eq!(nl, NeighborList::build(&x, &h, n));
+    }
+
+    #[test]
+    fn skin_lists_match_brute_force() {
+        skin_check::<1>();
+        skin_check::<2>();
+        skin_check::<3>();
     }
 
     #[test]

@@ -49,6 +49,22 @@ pub fn kinematics<const D: usize>(
     // correction is applied to A afterwards: grad v = -A L^T and
     // d rho/dt = rho sum V v_ij . L g = -rho tr(grad v). (Applying L pair by pair needs M
     // first, so a second loop over the neighbours.)
+    // The kernel sums (summation density, XSPH) only when one of them is on.
+    let ws = prm.summation_density || prm.xsph != 0.0;
+    let src = Src {
+        x: &p.x,
+        v: &p.v,
+        h: &p.h,
+        m: &p.mass,
+        rho: &p.rho,
+        bound: p
+            .x
+            .len()
+            .min(p.v.len())
+            .min(p.h.len())
+            .min(p.mass.len())
+            .min(p.rho.len()),
+    };
     let one = |ln: &mut Lanes<D>, i: usize| -> Kin<D> {
         let xi = p.x[i];
         let vi = p.v[i];
@@ -60,42 +76,33 @@ pub fn kinematics<const D: usize>(
         } else {
             0.0
         };
-        let mut xsph_dv = [0.0; D];
         ln.sa = [[[0.0; W]; D]; D];
         ln.sm = [[[0.0; W]; D]; D];
+        ln.ss = [0.0; W];
+        ln.sx = [[0.0; W]; D];
+        let own = Own {
+            x: xi,
+            v: vi,
+            h: hi,
+            rho: p.rho[i],
+        };
         for chunk in nl.of(i).chunks(CHUNK) {
             // Gather the chunk into lanes, then the kernel of every pair in one vectorised
-            // loop, then the sums in list order.
-            for (q, &j) in chunk.iter().enumerate() {
-                let j = j as usize;
-                let (xj, vj) = (&p.x[j], &p.v[j]);
-                for a in 0..D {
-                    ln.x[a][q] = xi[a] - xj[a];
-                    ln.v[a][q] = vi[a] - vj[a];
-                }
-                ln.h[q] = 0.5 * (hi + p.h[j]);
-                ln.vol[q] = p.mass[j] / p.rho[j];
+            // loop, then the sums lane by lane.
+            match (gc, ws) {
+                (false, false) => kernel_lanes_isa::<D, false, false>(ln, &own, &src, chunk, &k),
+                (false, true) => kernel_lanes_isa::<D, false, true>(ln, &own, &src, chunk, &k),
+                (true, false) => kernel_lanes_isa::<D, true, false>(ln, &own, &src, chunk, &k),
+                (true, true) => kernel_lanes_isa::<D, true, true>(ln, &own, &src, chunk, &k),
             }
-            let len = chunk.len();
-            if gc {
-                kernel_lanes_isa::<D, true>(ln, len, &k);
-            } else {
-                kernel_lanes_isa::<D, false>(ln, len, &k);
+        }
+        let mut xsph_dv = [0.0; D];
+        if ws {
+            if prm.summation_density {
+                rho_sum += ln.ss.iter().sum::<f64>();
             }
-            if prm.summation_density || prm.xsph != 0.0 {
-                for (q, &j) in chunk.iter().enumerate() {
-                    let j = j as usize;
-                    let w = ln.w[q];
-                    if prm.summation_density {
-                        rho_sum += p.mass[j] * w;
-                    }
-                    if prm.xsph != 0.0 {
-                        let f = prm.xsph * p.mass[j] / (0.5 * (p.rho[i] + p.rho[j])) * w;
-                        for a in 0..D {
-                            xsph_dv[a] -= f * ln.v[a][q];
-                        }
-                    }
-                }
+            for a in 0..D {
+                xsph_dv[a] = prm.xsph * ln.sx[a].iter().sum::<f64>();
             }
         }
         // The lanes' partial sums, in lane order.
@@ -169,13 +176,38 @@ pub fn kinematics<const D: usize>(
         });
 }
 
-/// One chunk of neighbours in lanes: x_ij, v_ij, h_ij and V_j gathered, then W_ij, the
-/// gradient factor f = (dW/dr)/r and V_j f.
+/// What pass 1 needs of particle i itself.
+struct Own<const D: usize> {
+    x: [f64; D],
+    v: [f64; D],
+    h: f64,
+    rho: f64,
+}
+
+/// The particle arrays pass 1 reads of the neighbours.
+struct Src<'a, const D: usize> {
+    x: &'a [[f64; D]],
+    v: &'a [[f64; D]],
+    h: &'a [f64],
+    m: &'a [f64],
+    rho: &'a [f64],
+    /// The shortest of the slices above.
+    bound: usize,
+}
+
+/// One chunk of neighbours in lanes: x_ij, v_ij, h_ij, m_j and rho_j gathered, then W_ij,
+/// the gradient factor f = (dW/dr)/r and V_j f with V_j = m_j / rho_j.
 struct Lanes<const D: usize> {
     x: [[f64; CHUNK]; D],
     v: [[f64; CHUNK]; D],
     h: [f64; CHUNK],
-    vol: [f64; CHUNK],
+    m: [f64; CHUNK],
+    rho: [f64; CHUNK],
+    /// 1/h_ij, 1/r, 1/rho_j and 1/rhobar_ij (the last only with the kernel sums).
+    inv_h: [f64; CHUNK],
+    inv_r: [f64; CHUNK],
+    inv_rho: [f64; CHUNK],
+    inv_rho_bar: [f64; CHUNK],
     r: [f64; CHUNK],
     w: [f64; CHUNK],
     f: [f64; CHUNK],
@@ -184,6 +216,10 @@ struct Lanes<const D: usize> {
     /// upper triangle), lane by lane.
     sa: [[[f64; W]; D]; D],
     sm: [[[f64; W]; D]; D],
+    /// Partial sums of sum m_j W_ij and of -sum m_j / rhobar_ij W_ij v_ij (summation
+    /// density and XSPH), lane by lane.
+    ss: [f64; W],
+    sx: [[f64; W]; D],
 }
 
 /// The partial sums, lane by lane (see `LANES`).
@@ -196,46 +232,119 @@ impl<const D: usize> Lanes<D> {
             x: [z; D],
             v: [z; D],
             h: z,
-            vol: z,
+            m: z,
+            rho: z,
+            inv_h: z,
+            inv_r: z,
+            inv_rho: z,
+            inv_rho_bar: z,
             r: z,
             w: z,
             f: z,
             vf: z,
             sa: [[[0.0; W]; D]; D],
             sm: [[[0.0; W]; D]; D],
+            ss: [0.0; W],
+            sx: [[0.0; W]; D],
         })
     }
 }
 
-/// The kernel of lanes 0..len and the pairs' share of A and M, branch-free over contiguous
-/// lanes (vectorised).
+/// Gather the neighbours `idx` of particle `o` (the first CHUNK), then the kernel of their
+/// pairs and the pairs' share of A and M (and, with WS, of the kernel sums), branch-free
+/// over contiguous lanes (vectorised).
 #[inline(always)]
-fn kernel_lanes<const D: usize, const GC: bool>(ln: &mut Lanes<D>, len: usize, k: &Kernel) {
-    let len = len.min(CHUNK);
+fn kernel_lanes<const D: usize, const GC: bool, const WS: bool>(
+    ln: &mut Lanes<D>,
+    o: &Own<D>,
+    src: &Src<D>,
+    idx: &[u32],
+    k: &Kernel,
+) {
+    let len = idx.len().min(CHUNK);
+    let idx = &idx[..len];
+    let largest = idx.iter().copied().max().unwrap_or(0) as usize;
+    assert!(
+        len == 0 || largest < src.bound,
+        "neighbour index out of range"
+    );
+    for (q, &j) in idx.iter().enumerate() {
+        let j = j as usize;
+        // SAFETY: j <= largest < src.bound, the length of every slice read here.
+        unsafe {
+            let (xj, vj) = (src.x.get_unchecked(j), src.v.get_unchecked(j));
+            for a in 0..D {
+                ln.x[a][q] = o.x[a] - xj[a];
+                ln.v[a][q] = o.v[a] - vj[a];
+            }
+            ln.h[q] = 0.5 * (o.h + *src.h.get_unchecked(j));
+            ln.m[q] = *src.m.get_unchecked(j);
+            ln.rho[q] = *src.rho.get_unchecked(j);
+        }
+    }
     for q in 0..len {
         let mut r2 = 0.0;
         for a in 0..D {
             r2 += ln.x[a][q] * ln.x[a][q];
         }
-        ln.r[q] = r2.sqrt();
+        let r = r2.sqrt();
+        ln.r[q] = r;
+        // 1/h_ij, 1/r, 1/rho_j (and, with WS, 1/rhobar) from one division.
+        let h = ln.h[q];
+        let r_s = if r > 0.0 { r } else { 1.0 };
+        let rho = ln.rho[q];
+        let rho_bar = if WS { 0.5 * (o.rho + rho) } else { 1.0 };
+        let hr = h * r_s;
+        let rr = rho * rho_bar;
+        let inv = 1.0 / (hr * rr);
+        let inv_hr = inv * rr;
+        let inv_rr = inv * hr;
+        ln.inv_h[q] = inv_hr * r_s;
+        ln.inv_r[q] = inv_hr * h;
+        ln.inv_rho[q] = inv_rr * rho_bar;
+        ln.inv_rho_bar[q] = inv_rr * rho;
     }
     k.w_and_grad_over_r_lanes(
         &ln.r[..len],
-        &ln.h[..len],
+        &ln.inv_h[..len],
+        &ln.inv_r[..len],
         &mut ln.w[..len],
         &mut ln.f[..len],
     );
     for q in 0..len {
-        ln.vf[q] = ln.vol[q] * ln.f[q];
+        ln.vf[q] = ln.m[q] * ln.inv_rho[q] * ln.f[q];
+    }
+    if WS {
+        // Reuse r for m_j W and f for m_j / rhobar W.
+        for q in 0..len {
+            let mw = ln.m[q] * ln.w[q];
+            ln.r[q] = mw;
+            ln.f[q] = ln.m[q] * ln.inv_rho_bar[q] * ln.w[q];
+        }
     }
     // Pad to whole lanes with pairs that add nothing.
     let end = len.div_ceil(W) * W;
     for q in len..end {
         ln.vf[q] = 0.0;
+        ln.r[q] = 0.0;
+        ln.f[q] = 0.0;
         for a in 0..D {
             ln.x[a][q] = 0.0;
             ln.v[a][q] = 0.0;
         }
+    }
+    if WS {
+        let (mut ss, mut sx) = (ln.ss, ln.sx);
+        for blk in (0..end).step_by(W) {
+            for l in 0..W {
+                let q = blk + l;
+                ss[l] += ln.r[q];
+                for a in 0..D {
+                    sx[a][l] -= ln.f[q] * ln.v[a][q];
+                }
+            }
+        }
+        (ln.ss, ln.sx) = (ss, sx);
     }
     let (mut sa, mut sm) = (ln.sa, ln.sm);
     for blk in (0..end).step_by(W) {
@@ -262,7 +371,13 @@ fn kernel_lanes<const D: usize, const GC: bool>(ln: &mut Lanes<D>, len: usize, k
 }
 
 lane_dispatch! {
-    fn kernel_lanes_isa<const D: usize, const GC: bool>(ln: &mut Lanes<D>, len: usize, k: &Kernel) => kernel_lanes
+    fn kernel_lanes_isa<const D: usize, const GC: bool, const WS: bool>(
+        ln: &mut Lanes<D>,
+        o: &Own<D>,
+        src: &Src<D>,
+        idx: &[u32],
+        k: &Kernel,
+    ) => kernel_lanes
 }
 
 /// The first n entries of `v` one by one, or n times None when `v` is empty (an option

@@ -1,7 +1,7 @@
 //! Pass 2: acceleration and energy rate (PHYSICS.md section 2, seed 000 eq. 12-15).
 
 use super::isa::{lane_dispatch, LANES};
-use super::monaghan_viscosity::pi_ij;
+use super::monaghan_viscosity::pi_ij_inv;
 use super::{Rates, SphParams};
 use crate::kernel::Kernel;
 use crate::neighbors::NeighborList;
@@ -156,9 +156,13 @@ struct Lanes<const D: usize> {
     /// h_ij = (h_i + h_j)/2, and its inverse.
     h: [f64; CHUNK],
     inv_h: [f64; CHUNK],
-    /// |x_ij|^2 and |x_ij|.
-    r2: [f64; CHUNK],
+    /// |x_ij| and 1/|x_ij|.
     r: [f64; CHUNK],
+    inv_r: [f64; CHUNK],
+    /// 1/(r^2 + eta^2 h_ij^2), 1/rhobar and 1/(rho_i rho_j).
+    inv_den: [f64; CHUNK],
+    inv_rho_bar: [f64; CHUNK],
+    inv_rr: [f64; CHUNK],
     /// (c_i + c_j)/2 and (rho_i + rho_j)/2.
     c_bar: [f64; CHUNK],
     rho_bar: [f64; CHUNK],
@@ -198,8 +202,11 @@ impl<const D: usize> Lanes<D> {
             v: [z; D],
             h: z,
             inv_h: z,
-            r2: z,
             r: z,
+            inv_r: z,
+            inv_den: z,
+            inv_rho_bar: z,
+            inv_rr: z,
             c_bar: z,
             rho_bar: z,
             rho: z,
@@ -259,16 +266,42 @@ fn lane_arithmetic<const D: usize, const GC: bool, const STR: bool>(
     // SAFETY: every index of `idx` is below `src.bound`, the shortest slice read.
     unsafe { gather::<D, GC, STR>(o, src, idx, ln) };
     let len = idx.len().min(CHUNK);
+    let eta2 = eta * eta;
     for q in 0..len {
         let mut r2 = 0.0;
         for a in 0..D {
             r2 += ln.x[a][q] * ln.x[a][q];
         }
-        ln.r2[q] = r2;
-        ln.r[q] = r2.sqrt();
-        ln.inv_h[q] = 1.0 / ln.h[q];
+        let r = r2.sqrt();
+        ln.r[q] = r;
+        // Every reciprocal of the pair from one division (a division costs as much as a
+        // dozen products): 1/h_ij, 1/r, 1/(r^2 + eta^2 h_ij^2) (the viscosity's mu),
+        // 1/rhobar and 1/(rho_i rho_j). Each factor is symmetric in i, j bit for bit, and
+        // so is every reciprocal: the pair force stays exactly antisymmetric.
+        let h = ln.h[q];
+        let r_s = if r > 0.0 { r } else { 1.0 };
+        let den = r2 + eta2 * h * h;
+        let rho_bar = ln.rho_bar[q];
+        let rr = o.rho * ln.rho[q];
+        let hr = h * r_s;
+        let db = den * rho_bar;
+        let c = hr * db;
+        let inv = 1.0 / (c * rr);
+        let inv_c = inv * rr;
+        let inv_hr = inv_c * db;
+        let inv_db = inv_c * hr;
+        ln.inv_rr[q] = inv * c;
+        ln.inv_h[q] = inv_hr * r_s;
+        ln.inv_r[q] = inv_hr * h;
+        ln.inv_den[q] = inv_db * rho_bar;
+        ln.inv_rho_bar[q] = inv_db * den;
     }
-    k.grad_over_r_lanes(&ln.r[..len], &ln.inv_h[..len], &mut ln.f[..len]);
+    k.grad_over_r_lanes(
+        &ln.r[..len],
+        &ln.inv_h[..len],
+        &ln.inv_r[..len],
+        &mut ln.f[..len],
+    );
     for q in 0..len {
         let f = ln.f[q];
         let mut g: [f64; D] = std::array::from_fn(|a| f * ln.x[a][q]);
@@ -287,15 +320,14 @@ fn lane_arithmetic<const D: usize, const GC: bool, const STR: bool>(
         for a in 0..D {
             vx += ln.v[a][q] * ln.x[a][q];
         }
-        let (pi, mu) = pi_ij(
+        let (pi, mu) = pi_ij_inv(
             vx,
-            ln.r2[q],
             ln.h[q],
+            ln.inv_den[q],
             ln.c_bar[q],
-            ln.rho_bar[q],
+            ln.inv_rho_bar[q],
             ln.alpha[q],
             ln.beta[q],
-            eta,
         );
         let m = ln.m[q];
         let mut vg = 0.0;
@@ -306,7 +338,7 @@ fn lane_arithmetic<const D: usize, const GC: bool, const STR: bool>(
             // Full stress sigma = -p I + S (tension positive):
             //   a_i^a += m_j (sigma_i^ab + sigma_j^ab)/(rho_i rho_j) G^b - m_j Pi G^a
             //   de_i  += -m_j sigma_i^ab v_ij^a G^b/(rho_i rho_j) + m_j Pi/2 v_ij . G
-            let w = m / (o.rho * ln.rho[q]);
+            let w = m * ln.inv_rr[q];
             let mut work = 0.0;
             for a in 0..D {
                 let mut t = 0.0;
@@ -318,11 +350,11 @@ fn lane_arithmetic<const D: usize, const GC: bool, const STR: bool>(
             }
             ln.de[q] = -w * work + 0.5 * m * pi * vg;
         } else {
-            let fp = m * ((o.p + ln.p[q]) / (o.rho * ln.rho[q]) + pi);
+            let fp = m * ((o.p + ln.p[q]) * ln.inv_rr[q] + pi);
             for a in 0..D {
                 ln.acc[a][q] = 0.0 - fp * g[a];
             }
-            ln.de[q] = m * (o.p / (o.rho * ln.rho[q]) + 0.5 * pi) * vg;
+            ln.de[q] = m * (o.p * ln.inv_rr[q] + 0.5 * pi) * vg;
         }
         ln.mu[q] = mu;
         ln.pi[q] = pi;
@@ -330,8 +362,20 @@ fn lane_arithmetic<const D: usize, const GC: bool, const STR: bool>(
             ln.g[a][q] = g[a];
         }
     }
-    // A maximum does not depend on the order.
-    ln.mu_max = ln.mu[..len].iter().fold(0.0f64, |m, &x| m.max(-x));
+    // A maximum does not depend on the order: lane by lane, with a comparison (which skips
+    // NaN as f64::max does) where f64::max would not vectorise.
+    let bigger = |m: f64, x: f64| if x > m { x } else { m };
+    let mut top = [0.0f64; W];
+    let whole = len / W * W;
+    for blk in (0..whole).step_by(W) {
+        for l in 0..W {
+            top[l] = bigger(top[l], -ln.mu[blk + l]);
+        }
+    }
+    for q in whole..len {
+        top[0] = bigger(top[0], -ln.mu[q]);
+    }
+    ln.mu_max = top.iter().fold(0.0, |m, &x| bigger(m, x));
 }
 
 /// Adds lanes 0..len of the pairs' acceleration and energy rate to the partial sums.

@@ -24,6 +24,23 @@ pub fn pi_ij(
     ((-alpha * c_bar * mu + beta * mu * mu) / rho_bar, mu)
 }
 
+/// `pi_ij` with the two reciprocals given: inv_den = 1/(r^2 + eta^2 hbar^2) and
+/// inv_rho_bar = 1/rhobar (the pair loop gets them from one division with the others).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn pi_ij_inv(
+    vx: f64,
+    h_bar: f64,
+    inv_den: f64,
+    c_bar: f64,
+    inv_rho_bar: f64,
+    alpha: f64,
+    beta: f64,
+) -> (f64, f64) {
+    let mu = h_bar * vx.min(0.0) * inv_den;
+    ((-alpha * c_bar * mu + beta * mu * mu) * inv_rho_bar, mu)
+}
+
 /// One step of the Morris & Monaghan (1997) switch for particle i:
 ///
 ///   d alpha/dt = -(alpha - alpha_min) / tau + S (alpha_max - alpha),

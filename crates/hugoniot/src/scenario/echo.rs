@@ -70,6 +70,7 @@ pub fn to_toml(s: &Scenario) -> String {
         None => line(w, "artificial_stress", "false"),
     }
     line(w, "gradient_correction", &p.gradient_correction.to_string());
+    line(w, "neighbour_skin", &num(p.neighbour_skin));
 
     for m in &s.materials {
         let _ = writeln!(w, "\n[materials.{}]", key(&m.name));

@@ -107,6 +107,10 @@ pub struct SphConfig {
     pub artificial_stress: Option<ArtificialStress>,
     /// default false.
     pub gradient_correction: bool,
+    /// Verlet skin of the neighbour search, fraction of the support (default 0.1; 0 = a
+    /// new search every step). Changes the speed; the results only in round-off (the
+    /// order of the sums).
+    pub neighbour_skin: f64,
 }
 
 #[derive(Debug, Clone, PartialEq)]

@@ -813,7 +813,8 @@ fn read_time(ctx: &mut Ctx, t: &Tab) -> R<TimeConfig> {
 /// `viscosity` ({ alpha, beta, eta }, defaults 1, 1, 0.1; optional `switch =
 /// "morris_monaghan"` with `alpha_min` (default 0.05) and `decay` (default 0.2)), `xsph` (in [0, 1], default 0),
 /// `artificial_stress` (false/absent = off; a table { epsilon = 0.3, n = 4 } or true = on),
-/// `gradient_correction` (default false).
+/// `gradient_correction` (default false), `neighbour_skin` (the Verlet skin of the neighbour
+/// search, a fraction of the support in [0, 1], default 0.1; 0 searches every step).
 fn read_sph(ctx: &mut Ctx, t: &Tab) -> R<SphConfig> {
     t.allow(
         ctx,
@@ -827,6 +828,7 @@ fn read_sph(ctx: &mut Ctx, t: &Tab) -> R<SphConfig> {
             "xsph",
             "artificial_stress",
             "gradient_correction",
+            "neighbour_skin",
         ],
     )?;
     let kernel = match t.choice(
@@ -938,6 +940,15 @@ fn read_sph(ctx: &mut Ctx, t: &Tab) -> R<SphConfig> {
         }
     };
     let gradient_correction = t.boolean(ctx, "gradient_correction")?.unwrap_or(false);
+    let neighbour_skin = t.num(ctx, "neighbour_skin")?.unwrap_or(0.1);
+    t.check(
+        ctx,
+        "neighbour_skin",
+        (0.0..=1.0).contains(&neighbour_skin),
+        format!(
+            "the Verlet skin is a fraction of the support in [0, 1] (0: search every step), got {neighbour_skin:?}"
+        ),
+    )?;
     Ok(SphConfig {
         kernel,
         h_factor,
@@ -948,6 +959,7 @@ fn read_sph(ctx: &mut Ctx, t: &Tab) -> R<SphConfig> {
         xsph,
         artificial_stress,
         gradient_correction,
+        neighbour_skin,
     })
 }
 
