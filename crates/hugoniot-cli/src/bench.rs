@@ -186,8 +186,16 @@ fn peak_rss_bytes() -> Option<u64> {
     Some(kb * 1024)
 }
 
-/// Reset VmHWM to the current resident set (Linux: `5` into /proc/self/clear_refs).
+/// Reset VmHWM to the current resident set (Linux: `5` into /proc/self/clear_refs), after
+/// handing the memory the earlier runs freed back to the system: glibc keeps freed memory in
+/// its per-thread arenas, and a run on more threads would otherwise start from the
+/// resident set the last one left (its figure 10-40% high, and varying).
 fn reset_peak_rss() -> bool {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: malloc_trim only releases free memory of the allocator's own arenas.
+    unsafe {
+        libc::malloc_trim(0);
+    }
     std::fs::write("/proc/self/clear_refs", "5").is_ok()
 }
 

@@ -213,21 +213,25 @@ impl<const D: usize> CellGrid<D> {
     }
 }
 
-/// Particles per block of the neighbour lists (the unit of parallel work of a search: small
-/// enough that a case of a thousand particles keeps two threads busy).
-const BLOCK: usize = 128;
+/// log2 of the particles per block of the neighbour lists for n particles: blocks are the
+/// unit of parallel work of a search, so a case of a thousand particles gets blocks of 32
+/// (both threads busy), and a large one blocks of 512 (few, large buffers).
+fn block_shift(n: usize) -> u32 {
+    (n / 64).max(1).ilog2().clamp(5, 9)
+}
 
-/// Neighbour lists, block by block: the lists of particles `b BLOCK .. (b + 1) BLOCK` lie
-/// back to back in `blocks[b]`, and particle i's list starts at `starts[i + i / BLOCK]` of
-/// its block and ends where the next entry says (each block has one closing entry). A
-/// rebuild reuses every buffer, so the step loop does not allocate here once the lists
-/// have grown to their size.
+/// Neighbour lists, block by block: with B = 2^shift particles a block, the lists of
+/// particles `b B .. (b + 1) B` lie back to back in `blocks[b]`, and particle i's list
+/// starts at `starts[i + i / B]` of its block and ends where the next entry says (each
+/// block has one closing entry). A rebuild reuses every buffer, so the step loop does not
+/// allocate here once the lists have grown to their size.
 #[derive(Debug, Clone, Default)]
 pub struct NeighborList {
     /// Scratch: positions and h in cell order (see `rebuild_dense`).
     sorted: Vec<f64>,
     blocks: Vec<Vec<u32>>,
     starts: Vec<u32>,
+    shift: u32,
     n: usize,
     /// The candidate lists `update` filters, when it keeps a skin.
     skin: Option<Box<Skin>>,
@@ -285,7 +289,7 @@ impl PartialEq for NeighborList {
 impl NeighborList {
     #[inline(always)]
     pub fn of(&self, i: usize) -> &[u32] {
-        let b = i / BLOCK;
+        let b = i >> self.shift;
         let k = i + b;
         &self.blocks[b][self.starts[k] as usize..self.starts[k + 1] as usize]
     }
@@ -343,6 +347,7 @@ impl NeighborList {
         fill(
             &mut self.blocks,
             &mut self.starts,
+            &mut self.shift,
             n_query,
             |_: &mut (), i, idx| {
                 let xi = x[i];
@@ -400,36 +405,42 @@ impl NeighborList {
         let pos: [&[f64]; D] = std::array::from_fn(|c| &sorted[c * col..(c + 1) * col]);
         let hs = &sorted[D * col..(D + 1) * col];
         let n_query = self.n;
-        let (blocks, starts) = (&mut self.blocks, &mut self.starts);
-        fill(blocks, starts, n_query, |rc: &mut RowCache, i, idx| {
-            let xi = x[i];
-            let hi = h[i];
-            // Particles in index order mostly follow each other through a cell, so the rows
-            // of the last one are usually still right.
-            let key = grid.cell_key(&xi);
-            if key != rc.cell || rc.ranges.is_empty() {
-                grid.candidate_ranges(&xi, &mut rc.ranges);
-                rc.cell = key;
-            }
-            let total: usize = rc
-                .ranges
-                .iter()
-                .map(|&(lo, hi)| (hi - lo).div_ceil(LANES) * LANES)
-                .sum();
-            rc.keep.resize(total, 0);
-            mask_isa::<D>(&xi, hi, delta, &pos, hs, &rc.ranges, &mut rc.keep);
-            let mut end = idx.len();
-            idx.resize(end + total, 0);
-            let mut o = 0;
-            for &(lo, hi_end) in &rc.ranges {
-                for (&j, &k) in members[lo..hi_end].iter().zip(&rc.keep[o..]) {
-                    idx[end] = j;
-                    end += (k & (j != i as u32) as u8) as usize;
+        let (blocks, starts, shift) = (&mut self.blocks, &mut self.starts, &mut self.shift);
+        fill(
+            blocks,
+            starts,
+            shift,
+            n_query,
+            |rc: &mut RowCache, i, idx| {
+                let xi = x[i];
+                let hi = h[i];
+                // Particles in index order mostly follow each other through a cell, so the rows
+                // of the last one are usually still right.
+                let key = grid.cell_key(&xi);
+                if key != rc.cell || rc.ranges.is_empty() {
+                    grid.candidate_ranges(&xi, &mut rc.ranges);
+                    rc.cell = key;
                 }
-                o += (hi_end - lo).div_ceil(LANES) * LANES;
-            }
-            idx.truncate(end);
-        });
+                let total: usize = rc
+                    .ranges
+                    .iter()
+                    .map(|&(lo, hi)| (hi - lo).div_ceil(LANES) * LANES)
+                    .sum();
+                rc.keep.resize(total, 0);
+                mask_isa::<D>(&xi, hi, delta, &pos, hs, &rc.ranges, &mut rc.keep);
+                let mut end = idx.len();
+                idx.resize(end + total, 0);
+                let mut o = 0;
+                for &(lo, hi_end) in &rc.ranges {
+                    for (&j, &k) in members[lo..hi_end].iter().zip(&rc.keep[o..]) {
+                        idx[end] = j;
+                        end += (k & (j != i as u32) as u8) as usize;
+                    }
+                    o += (hi_end - lo).div_ceil(LANES) * LANES;
+                }
+                idx.truncate(end);
+            },
+        );
     }
 
     /// The lists of `rebuild`, through a Verlet skin of `skin` times the largest support:
@@ -483,7 +494,7 @@ impl NeighborList {
     fn sort_each(&mut self) {
         self.blocks
             .par_iter_mut()
-            .zip(self.starts.par_chunks(BLOCK + 1))
+            .zip(self.starts.par_chunks((1 << self.shift) + 1))
             .for_each(|(idx, starts)| {
                 for w in starts.windows(2) {
                     idx[w[0] as usize..w[1] as usize].sort_unstable();
@@ -504,6 +515,7 @@ impl NeighborList {
         fill(
             &mut self.blocks,
             &mut self.starts,
+            &mut self.shift,
             self.n,
             |keep: &mut Vec<u8>, i, idx| {
                 let cand = candidates.of(i);
@@ -526,17 +538,20 @@ impl NeighborList {
     /// Lists given whole (sorted or not), in the same layout.
     pub fn from_lists(lists: &[Vec<u32>]) -> Self {
         let n = lists.len();
-        let nblocks = n.div_ceil(BLOCK);
+        let shift = block_shift(n);
+        let block = 1 << shift;
+        let nblocks = n.div_ceil(block);
         let mut nl = NeighborList {
             sorted: Vec::new(),
             blocks: vec![Vec::new(); nblocks],
             starts: Vec::with_capacity(n + nblocks),
+            shift,
             n,
             skin: None,
             updates: 0,
             searches: 0,
         };
-        for (b, chunk) in lists.chunks(BLOCK).enumerate() {
+        for (b, chunk) in lists.chunks(block).enumerate() {
             for l in chunk {
                 nl.starts.push(nl.blocks[b].len() as u32);
                 nl.blocks[b].extend_from_slice(l);
@@ -617,26 +632,36 @@ crate::physics::isa::lane_dispatch! {
 fn fill<S: Default>(
     blocks: &mut Vec<Vec<u32>>,
     starts: &mut Vec<u32>,
+    shift: &mut u32,
     n_query: usize,
     add: impl Fn(&mut S, usize, &mut Vec<u32>) + Sync,
 ) {
-    let nblocks = n_query.div_ceil(BLOCK);
+    *shift = block_shift(n_query);
+    let block = 1 << *shift;
+    let nblocks = n_query.div_ceil(block);
     blocks.resize_with(nblocks, Vec::new);
     starts.resize(n_query + nblocks, 0);
     blocks
         .par_iter_mut()
-        .zip(starts.par_chunks_mut(BLOCK + 1))
+        .zip(starts.par_chunks_mut(block + 1))
         .enumerate()
         .for_each(|(b, (idx, starts))| {
             idx.clear();
             let mut scratch = S::default();
-            let first = b * BLOCK;
-            let last = ((b + 1) * BLOCK).min(n_query);
+            let first = b * block;
+            let last = ((b + 1) * block).min(n_query);
             for i in first..last {
                 starts[i - first] = idx.len() as u32;
                 add(&mut scratch, i, idx);
             }
             starts[last - first] = idx.len() as u32;
+            // A buffer grows by doubling: keep it within a few per cent of its lists (the
+            // lists are a fifth of the memory of a 3D run), and let the next search's lists
+            // still fit without a new allocation as long as they grow by less than that.
+            let len = idx.len();
+            if idx.capacity() > len + len / 4 + 64 {
+                idx.shrink_to(len + len / 16 + 64);
+            }
         });
 }
 
