@@ -303,7 +303,7 @@ impl<const D: usize> Simulation<D> {
             }
             self.rates.wall_ghost_start = start;
         }
-        let skin = self.skin_this_step(n);
+        let skin = self.skin_this_step(n, h_max);
         self.neighbors
             .update(&self.particles.x, &self.particles.h, n, skin);
         self.stage_times.neighbours += clock.lap();
@@ -381,10 +381,10 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// The skin for this evaluation's neighbour search: `neighbour_skin` when the spread of
-    /// the particle velocities lets the skin last at least
-    /// `MIN_REUSE` steps of `step_dt`, else 0. A function of the state and the step only, so
+    /// the particle velocities lets the skin (of the largest support, `h_max` the largest h)
+    /// last at least `MIN_REUSE` steps of `step_dt`, else 0. A function of the state and the step only, so
     /// that a resumed run makes the same choices (and so gets the same lists).
-    fn skin_this_step(&self, n: usize) -> f64 {
+    fn skin_this_step(&self, n: usize, h_max: f64) -> f64 {
         // Below this the wider search, the sort and the filters cost about what the
         // searches saved do (impact-3d: a search every 2.6 steps, no faster).
         const MIN_REUSE: f64 = 8.0;
@@ -393,7 +393,6 @@ impl<const D: usize> Simulation<D> {
             return 0.0;
         }
         let spread = crate::math::spread(self.particles.v[..n].par_iter().copied());
-        let h_max = self.particles.h[..n].iter().cloned().fold(0.0, f64::max);
         let reach = skin * crate::kernel::SUPPORT * h_max;
         if spread * self.step_dt * MIN_REUSE <= reach {
             skin

@@ -580,8 +580,8 @@ impl NeighborList {
 
 /// For each range (lo, hi) of the candidates in cell order, one after the other, each
 /// padded to whole vectors of LANES: keep = 1 where the candidate (at pos[.][k], with h
-/// hs[k]) is within the support, plus delta, of the particle at xi with h hi, else 0. Branch-free and
-/// vectorised; `keep` holds the padded total.
+/// hs[k]) is within the support, plus delta, of the particle at xi with h hi, else 0.
+/// Branch-free and vectorised; `keep` holds the padded total.
 #[inline(always)]
 fn mask<const D: usize>(
     xi: &[f64; D],
