@@ -749,11 +749,7 @@ fn near<const D: usize>(
         let j = j as usize;
         // SAFETY: j <= largest < x.len(), h.len() (checked above).
         let (xj, hj) = unsafe { (x.get_unchecked(j), *h.get_unchecked(j)) };
-        let mut r2 = 0.0;
-        for c in 0..D {
-            let d = xi[c] - xj[c];
-            r2 += d * d;
-        }
+        let r2 = dist2(xi, xj);
         let support = SUPPORT * 0.5 * (hi + hj);
         *k = (r2 < support * support) as u8;
     }
