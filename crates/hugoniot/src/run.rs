@@ -29,8 +29,10 @@ pub enum RunError {
         time: f64,
         body: String,
         detail: Instability,
-        /// Where the last good state (the start of the failing step) was written: its
-        /// snapshot and its checkpoint.
+        /// The step at whose start the last good state was taken (at most
+        /// `GOOD_EVERY` steps before the failing one).
+        good_step: u64,
+        /// Where the last good state was written: its snapshot and its checkpoint.
         last_good: Option<(PathBuf, PathBuf)>,
     },
     /// An output could not be written (exit code 4).
@@ -53,6 +55,7 @@ impl fmt::Display for RunError {
                 time,
                 body,
                 detail,
+                good_step,
                 last_good,
             } => {
                 write!(
@@ -63,7 +66,7 @@ impl fmt::Display for RunError {
                 if let Some((snap, ckpt)) = last_good {
                     write!(
                         f,
-                        "\n  the last good state (the start of step {step}) is in {} and {}",
+                        "\n  the last good state (the start of step {good_step}) is in {} and {}",
                         snap.display(),
                         ckpt.display()
                     )?;
@@ -396,6 +399,9 @@ fn encode_state<const D: usize>(
     ctr.transfer(enc);
     walls.transfer(enc);
 }
+
+/// Steps between two copies of the last good state (see `run`).
+const GOOD_EVERY: u64 = 10;
 
 fn header_of<const D: usize>(sim: &Simulation<D>, hash: [u8; 32]) -> checkpoint::Header {
     checkpoint::Header {
@@ -759,9 +765,11 @@ fn run_dim<const D: usize>(
 
     let checkpoint_every = opts.checkpoint_every.unwrap_or(600.0);
     let mut last_checkpoint = Instant::now();
-    // The state at the start of the current step, kept so that an instability can write
-    // the last good state (one copy of the state; the buffer is reused).
+    // A good state, kept so that an instability can write it: the simulation, the run's
+    // counters and the walls' records at the start of a step, taken every GOOD_EVERY steps
+    // (a copy of the whole state each step cost 5% of a 3D run). One buffer, reused.
     let mut good = Encoder::default();
+    let mut good_step = sim.steps;
     let mut steps_here = 0u64;
     let tiny = 1e-12 * end;
     while sim.time < end - tiny {
@@ -776,12 +784,14 @@ fn run_dim<const D: usize>(
             // Split the remainder into two equal steps rather than a tiny last one.
             dt = 0.5 * (target - sim.time);
         }
-        good.buf.clear();
-        sim.transfer(&mut good);
-        if good.buf.capacity() > good.buf.len() + good.buf.len() / 16 {
-            // The buffer grew by doubling: give back the slack (up to half of it), which
-            // would otherwise cost as much memory per particle as the copy itself.
-            good.buf.shrink_to_fit();
+        if steps_here % GOOD_EVERY == 0 {
+            encode_state(&mut good, &mut sim, &mut ctr, &mut walls_rec);
+            good_step = sim.steps;
+            if good.buf.capacity() > good.buf.len() + good.buf.len() / 16 {
+                // The buffer grew by doubling: give back the slack (up to half of it), which
+                // would otherwise cost as much memory per particle as the copy itself.
+                good.buf.shrink_to_fit();
+            }
         }
         let mut failure = sim.advance(dt).err();
         if failure.is_none() && sim.dt_stable < 1e-6 * dt0 {
@@ -807,15 +817,12 @@ fn run_dim<const D: usize>(
                 std::fs::create_dir_all(&folder).map_err(|e| io_ctx(e, &folder))?;
                 let snap = folder.join("last_good.vtu");
                 write_snapshot(&snap, &sim, &sc.output.snapshot_fields)?;
-                let mut payload = Encoder {
-                    buf: std::mem::take(&mut good.buf),
-                };
-                ctr.transfer(&mut payload);
-                walls_rec.transfer(&mut payload);
+                // The buffer holds the counters and the walls' records after the
+                // simulation: it is the payload of a checkpoint as it stands.
                 let ckpt = folder.join("last_good.ckpt");
                 output::write_atomic(
                     &ckpt,
-                    &checkpoint::encode_file(&header_of(&sim, hash), &payload.buf),
+                    &checkpoint::encode_file(&header_of(&sim, hash), &good.buf),
                 )?;
                 Some((snap, ckpt))
             } else {
@@ -826,6 +833,7 @@ fn run_dim<const D: usize>(
                 time,
                 body,
                 detail,
+                good_step,
                 last_good,
             });
         }
