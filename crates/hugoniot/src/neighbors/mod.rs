@@ -11,6 +11,16 @@ use crate::kernel::SUPPORT;
 use crate::physics::isa::LANES;
 use rayon::prelude::*;
 
+#[cfg(target_arch = "x86_64")]
+mod pick;
+
+/// Whether the pick of `pick` (AVX-512 compress) is used: the instruction set the pair loops
+/// use is AVX-512 (`HUGONIOT_SIMD` narrows it for both).
+#[inline]
+fn compress_pick() -> bool {
+    cfg!(target_arch = "x86_64") && crate::physics::isa::isa() == crate::physics::isa::Isa::Avx512
+}
+
 /// Particles sorted into cells of edge `cell` (sorted keys; a cell's members are found
 /// by binary search, so far-flung particles cost nothing).
 pub struct CellGrid<const D: usize> {
@@ -406,6 +416,7 @@ impl NeighborList {
         let hs = &sorted[D * col..(D + 1) * col];
         let n_query = self.n;
         let (blocks, starts, shift) = (&mut self.blocks, &mut self.starts, &mut self.shift);
+        let wide = compress_pick();
         fill(
             blocks,
             starts,
@@ -420,6 +431,17 @@ impl NeighborList {
                 if key != rc.cell || rc.ranges.is_empty() {
                     grid.candidate_ranges(&xi, &mut rc.ranges);
                     rc.cell = key;
+                }
+                #[cfg(target_arch = "x86_64")]
+                if wide {
+                    // SAFETY: `compress_pick` saw AVX-512; the ranges index `members`, and
+                    // the columns are longer still.
+                    unsafe {
+                        pick::rows::<D>(
+                            &xi, hi, delta, &pos, hs, members, &rc.ranges, i as u32, idx,
+                        )
+                    };
+                    return;
                 }
                 let total: usize = rc
                     .ranges
@@ -512,6 +534,15 @@ impl NeighborList {
         ghosts: Option<&Ghosts<D>>,
     ) {
         self.n = candidates.n;
+        // The compress pick gathers with i32 offsets (D per particle) and reads unchecked.
+        let wide = compress_pick()
+            && D * x.len() < i32::MAX as usize
+            && (0..candidates.n).into_par_iter().all(|i| {
+                candidates
+                    .of(i)
+                    .last()
+                    .is_none_or(|&j| (j as usize) < x.len().min(h.len()))
+            });
         fill(
             &mut self.blocks,
             &mut self.starts,
@@ -519,6 +550,16 @@ impl NeighborList {
             self.n,
             |keep: &mut Vec<u8>, i, idx| {
                 let cand = candidates.of(i);
+                #[cfg(target_arch = "x86_64")]
+                if wide {
+                    // SAFETY: AVX-512 (above), every candidate below x.len() and h.len()
+                    // (each list is sorted: its last is its largest), D x.len() < 2^31.
+                    unsafe { pick::near::<D>(&x[i], h[i], x, h, cand, idx) };
+                    if let Some(g) = ghosts {
+                        g.search(&x[i], h[i], x, h, idx);
+                    }
+                    return;
+                }
                 keep.resize(cand.len(), 0);
                 near_isa::<D>(&x[i], h[i], x, h, cand, keep);
                 let mut end = idx.len();
@@ -883,6 +924,38 @@ mod tests {
         skin_check::<1>();
         skin_check::<2>();
         skin_check::<3>();
+    }
+
+    /// The AVX-512 pick (compress) and the portable one (a byte mask, then a pick) give the
+    /// same lists, in a search and through the skin's filter, with ghosts.
+    #[test]
+    fn every_instruction_set_picks_the_same_lists() {
+        use crate::physics::isa::{force_isa, Isa};
+        fn lists<const D: usize>(isa: Isa) -> Vec<NeighborList> {
+            force_isa(Some(isa));
+            let (n, ghosts) = (700, 150);
+            let mut r = pseudo_random(usize::MAX, 5 + D as u64);
+            let mut x: Vec<[f64; D]> = (0..n + ghosts)
+                .map(|_| std::array::from_fn(|_| r.next().unwrap()))
+                .collect();
+            let h: Vec<f64> = (0..n + ghosts)
+                .map(|_| 0.02 + 0.05 * r.next().unwrap())
+                .collect();
+            let mut out = vec![NeighborList::build(&x, &h, n)];
+            let mut nl = NeighborList::default();
+            for _ in 0..3 {
+                nl.update(&x, &h, n, 0.2);
+                out.push(nl.clone());
+                for p in x.iter_mut() {
+                    p[0] += 0.001 * (r.next().unwrap() - 0.5);
+                }
+            }
+            force_isa(None);
+            out
+        }
+        assert_eq!(lists::<1>(Isa::Baseline), lists::<1>(Isa::Avx512));
+        assert_eq!(lists::<2>(Isa::Baseline), lists::<2>(Isa::Avx512));
+        assert_eq!(lists::<3>(Isa::Baseline), lists::<3>(Isa::Avx512));
     }
 
     #[test]
