@@ -784,7 +784,7 @@ fn run_dim<const D: usize>(
             // Split the remainder into two equal steps rather than a tiny last one.
             dt = 0.5 * (target - sim.time);
         }
-        if steps_here % GOOD_EVERY == 0 {
+        if steps_here.is_multiple_of(GOOD_EVERY) {
             encode_state(&mut good, &mut sim, &mut ctr, &mut walls_rec);
             good_step = sim.steps;
             if good.buf.capacity() > good.buf.len() + good.buf.len() / 16 {
