@@ -276,17 +276,20 @@ pub fn measure(case: &str, threads: usize, steps: Option<u64>) -> Result<Measure
         .build()
         .map_err(|e| BenchError::Io(format!("cannot start {threads} threads: {e}")))?;
     let reset = reset_peak_rss();
-    let raw = pool.install(|| match fixed {
-        Some(n) => match dim {
-            1 => fixed_steps::<1>(&loaded, n),
-            2 => fixed_steps::<2>(&loaded, n),
-            _ => fixed_steps::<3>(&loaded, n),
-        },
-        None => {
-            let dir = temp_dir(case, threads);
-            let r = whole_run(&loaded, &dir);
-            let _ = std::fs::remove_dir_all(&dir);
-            r
+    let raw = pool.install(|| {
+        let _awake = hugoniot::parallel::KeepAwake::start();
+        match fixed {
+            Some(n) => match dim {
+                1 => fixed_steps::<1>(&loaded, n),
+                2 => fixed_steps::<2>(&loaded, n),
+                _ => fixed_steps::<3>(&loaded, n),
+            },
+            None => {
+                let dir = temp_dir(case, threads);
+                let r = whole_run(&loaded, &dir);
+                let _ = std::fs::remove_dir_all(&dir);
+                r
+            }
         }
     })?;
     Ok(Measurement {

@@ -523,7 +523,11 @@ fn cmd_run(path: &std::path::Path, opts: RunOptions, threads: Option<usize>, qui
             pss
         ));
     };
-    let result = pool.install(|| hugoniot::run::run(&loaded, &opts, &mut on_progress));
+    let result = pool.install(|| {
+        // The other workers poll for work through the run (see `hugoniot::parallel`).
+        let _awake = hugoniot::parallel::KeepAwake::start();
+        hugoniot::run::run(&loaded, &opts, &mut on_progress)
+    });
     bar.finish_and_clear();
     match result {
         Ok(s) => {

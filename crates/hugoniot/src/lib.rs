@@ -22,6 +22,7 @@ pub mod material;
 pub mod math;
 pub mod neighbors;
 pub mod output;
+pub mod parallel;
 pub mod particles;
 pub mod physics;
 pub mod run;

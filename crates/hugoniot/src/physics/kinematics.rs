@@ -2,6 +2,7 @@
 
 use super::isa::{lane_dispatch, LANES};
 use super::momentum_energy::CHUNK;
+use super::scratch::Pooled;
 use super::{Rates, SphParams};
 use crate::kernel::Kernel;
 use crate::math::{identity, invert, Matrix};
@@ -160,20 +161,24 @@ pub fn kinematics<const D: usize>(
         .zip(optional(&mut rates.rho_sum, n))
         .zip(optional(&mut rates.xsph_dv, n))
         .enumerate()
-        .for_each_init(Lanes::<D>::new, |ln, (i, ((((d, g), c), rs), x))| {
-            let r = one(ln, i);
-            *d = r.drho;
-            *g = r.grad_v;
-            if let Some(c) = c {
-                *c = r.correction;
-            }
-            if let Some(rs) = rs {
-                *rs = r.rho_sum;
-            }
-            if let Some(x) = x {
-                *x = r.xsph_dv;
-            }
-        });
+        .for_each_init(
+            // Every lane is written before it is read, so a reused buffer needs no reset.
+            || Pooled::take(Lanes::<D>::new),
+            |ln, (i, ((((d, g), c), rs), x))| {
+                let r = one(ln, i);
+                *d = r.drho;
+                *g = r.grad_v;
+                if let Some(c) = c {
+                    *c = r.correction;
+                }
+                if let Some(rs) = rs {
+                    *rs = r.rho_sum;
+                }
+                if let Some(x) = x {
+                    *x = r.xsph_dv;
+                }
+            },
+        );
 }
 
 /// What pass 1 needs of particle i itself.

@@ -13,6 +13,7 @@ pub mod isa;
 pub mod kinematics;
 pub mod momentum_energy;
 pub mod monaghan_viscosity;
+pub mod scratch;
 
 use crate::kernel::Kernel;
 use crate::math::{Matrix, Vector};

@@ -2,6 +2,7 @@
 
 use super::isa::{lane_dispatch, LANES};
 use super::monaghan_viscosity::pi_ij_inv;
+use super::scratch::Pooled;
 use super::{Rates, SphParams};
 use crate::kernel::Kernel;
 use crate::neighbors::NeighborList;
@@ -530,7 +531,14 @@ fn run<const D: usize, const GC: bool, const STR: bool>(
         (acc_total, de, max_mu, acc_wall, acc_wall_av)
     };
     // Written in place (no per-step result buffer); one set of lanes per rayon job.
-    let init = || Lanes::<D>::new(visc.alpha, visc.beta);
+    let init = || {
+        let mut ln = Pooled::take(|| Lanes::<D>::new(visc.alpha, visc.beta));
+        // The lanes the gather leaves alone without the viscosity switch; every other lane
+        // is written before it is read.
+        ln.alpha = [visc.alpha; CHUNK];
+        ln.beta = [visc.beta; CHUNK];
+        ln
+    };
     let walls = split != usize::MAX;
     if walls {
         rates.acc_wall.resize(n, [0.0; D]);
