@@ -8,9 +8,10 @@
 //!
 //! `KeepAwake` does what OpenMP's active wait policy does: while it lives, each other worker
 //! of the pool runs a job that polls for work (`rayon::yield_now`, which steals and runs a
-//! waiting job), so a loop's second half starts at once. A worker that has found no work
-//! for 1 ms (output, a long serial part) polls every 100 us instead, so an idle run does
-//! not keep a core busy. Dropping the guard ends the polling.
+//! waiting job) and otherwise yields its core to any other thread that wants it, so a loop's
+//! second half starts at once. A worker that has found no work for 1 ms (output, a long
+//! serial part) polls every 100 us instead, so an idle run does not keep a core busy.
+//! Dropping the guard ends the polling.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -58,7 +59,10 @@ fn poll(stop: &AtomicBool, owner: Option<usize>) {
                 if last_work.elapsed() > BUSY {
                     std::thread::sleep(NAP);
                 } else {
-                    std::hint::spin_loop();
+                    // Not a spin: another thread that wants this core gets it (a machine
+                    // running more than the pool is not slowed), and with none the call
+                    // returns at once, without the core going idle.
+                    std::thread::yield_now();
                 }
             }
             None => return,
