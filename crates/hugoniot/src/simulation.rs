@@ -501,11 +501,13 @@ impl<const D: usize> Simulation<D> {
             self.saved.grad_v = grad;
         }
         self.update_eos();
-        if self.params.strength
-            || self
-                .materials
-                .iter()
-                .any(|m| matches!(m.failure, Failure::MaxPrincipalStress { .. }))
+        // Only a `max_principal_stress` failure can change what the EOS reads (the damage):
+        // without one the second evaluation repeated the first (a tenth of the constitutive
+        // stage of the peer bars).
+        if self
+            .materials
+            .iter()
+            .any(|m| matches!(m.failure, Failure::MaxPrincipalStress { .. }))
         {
             self.check_principal_stress_failure();
             self.update_eos();
