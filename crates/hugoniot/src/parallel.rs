@@ -14,6 +14,12 @@
 //! Dropping the guard ends the polling.
 
 use std::sync::atomic::{AtomicBool, Ordering};
+
+/// The fewest particles a piece of a loop of light per-particle work (a kick, a maximum, a
+/// copy: a few dozen operations each) is split into: below it the split costs more than
+/// the second thread saves. The 2D peer bar (1 400 particles) on 2 threads spent 50% more
+/// time in integration than on 1.
+pub const LIGHT: usize = 2048;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 

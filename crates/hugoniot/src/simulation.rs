@@ -259,6 +259,7 @@ impl<const D: usize> Simulation<D> {
             .zip(p.h0.par_iter())
             .zip(p.rho.par_iter())
             .zip(p.material.par_iter())
+            .with_min_len(crate::parallel::LIGHT)
             .for_each(|(((h, &h0), &rho), &m)| {
                 let ratio = root(mats[m as usize].density / rho);
                 *h = h0 * ratio.clamp(lo, hi);
@@ -392,7 +393,12 @@ impl<const D: usize> Simulation<D> {
         if !(skin > 0.0 && self.step_dt > 0.0) || n == 0 {
             return 0.0;
         }
-        let spread = crate::math::spread(self.particles.v[..n].par_iter().copied());
+        let spread = crate::math::spread(
+            self.particles.v[..n]
+                .par_iter()
+                .with_min_len(crate::parallel::LIGHT)
+                .copied(),
+        );
         let reach = skin * crate::kernel::SUPPORT * h_max;
         if spread * self.step_dt * MIN_REUSE <= reach {
             skin
@@ -559,6 +565,7 @@ impl<const D: usize> Simulation<D> {
         sv.grad_v
             .par_iter_mut()
             .zip(g.par_iter())
+            .with_min_len(crate::parallel::LIGHT)
             .for_each(|(s, g)| *s = pad3(g));
     }
 
@@ -676,15 +683,18 @@ impl<const D: usize> Simulation<D> {
                 && p.h[i] > 0.0
                 && (!self.variable_h || (r >= lo * (1.0 - 1e-12) && r <= hi * (1.0 + 1e-12)))
         };
-        let bad = (0..p.len()).into_par_iter().find_first(|&i| {
-            let density_ok = p.rho[i] > 0.0 && p.rho[i].is_finite();
-            !density_ok
-                || !p.e[i].is_finite()
-                || !p.pressure[i].is_finite()
-                || p.stress_dev[i].iter().any(|v| !v.is_finite())
-                || p.x[i].iter().chain(p.v[i].iter()).any(|v| !v.is_finite())
-                || !h_ok(i)
-        });
+        let bad = (0..p.len())
+            .into_par_iter()
+            .with_min_len(crate::parallel::LIGHT)
+            .find_first(|&i| {
+                let density_ok = p.rho[i] > 0.0 && p.rho[i].is_finite();
+                !density_ok
+                    || !p.e[i].is_finite()
+                    || !p.pressure[i].is_finite()
+                    || p.stress_dev[i].iter().any(|v| !v.is_finite())
+                    || p.x[i].iter().chain(p.v[i].iter()).any(|v| !v.is_finite())
+                    || !h_ok(i)
+            });
         if let Some(i) = bad {
             let (quantity, value) = if !p.rho[i].is_finite() {
                 ("density (not finite)", p.rho[i])

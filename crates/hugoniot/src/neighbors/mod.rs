@@ -76,7 +76,11 @@ impl<const D: usize> CellGrid<D> {
             start: Vec::new(),
             members: Vec::new(),
         };
-        let keys: Vec<u64> = x.par_iter().map(|p| grid.key(&grid.coords(p))).collect();
+        let keys: Vec<u64> = x
+            .par_iter()
+            .with_min_len(crate::parallel::LIGHT)
+            .map(|p| grid.key(&grid.coords(p)))
+            .collect();
         let cells = dims
             .iter()
             .try_fold(1u64, |a, &d| a.checked_mul(d))
@@ -276,11 +280,13 @@ impl Skin {
         let moved = crate::math::spread(
             x.par_iter()
                 .zip(self.x_ref.par_chunks(D))
+                .with_min_len(crate::parallel::LIGHT)
                 .map(|(p, r)| -> [f64; D] { std::array::from_fn(|k| p[k] - r[k]) }),
         );
         let grow = h
             .par_iter()
             .zip(self.h_ref.par_iter())
+            .with_min_len(crate::parallel::LIGHT)
             .map(|(&h, &r)| h - r)
             .reduce(|| 0.0, f64::max);
         // (A NaN position is skipped here; `check_state` stops the run after the step.)
@@ -402,12 +408,14 @@ impl NeighborList {
                 column[..n]
                     .par_iter_mut()
                     .zip(members.par_iter())
+                    .with_min_len(crate::parallel::LIGHT)
                     .for_each(|(v, &j)| *v = x[j as usize][c]);
                 column[n..].fill(f64::INFINITY);
             }
             hs[..n]
                 .par_iter_mut()
                 .zip(members.par_iter())
+                .with_min_len(crate::parallel::LIGHT)
                 .for_each(|(v, &j)| *v = h[j as usize]);
             hs[n..].fill(0.0);
         }
