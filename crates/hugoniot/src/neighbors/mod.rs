@@ -15,10 +15,16 @@ use rayon::prelude::*;
 mod pick;
 
 /// Whether the pick of `pick` (AVX-512 compress) is used: the instruction set the pair loops
-/// use is AVX-512 (`HUGONIOT_SIMD` narrows it for both).
+/// use is AVX-512 (`HUGONIOT_SIMD` narrows it for both), and the CPU counts bits.
 #[inline]
 fn compress_pick() -> bool {
-    cfg!(target_arch = "x86_64") && crate::physics::isa::isa() == crate::physics::isa::Isa::Avx512
+    #[cfg(target_arch = "x86_64")]
+    {
+        crate::physics::isa::isa() == crate::physics::isa::Isa::Avx512
+            && std::arch::is_x86_feature_detected!("popcnt")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    false
 }
 
 /// Particles sorted into cells of edge `cell` (sorted keys; a cell's members are found

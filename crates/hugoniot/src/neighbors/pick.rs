@@ -22,10 +22,10 @@ fn first(n: usize) -> __mmask8 {
 /// particle at `xi` with h `hi_own`, except `me` itself; in range order, then member order.
 ///
 /// # Safety
-/// The CPU has AVX-512F and AVX-512VL, and every range lies within `members`, each column
+/// The CPU has AVX-512F, AVX-512VL and POPCNT, and every range lies within `members`, each column
 /// of `pos` and `hs`.
 #[allow(clippy::too_many_arguments)]
-#[target_feature(enable = "avx512f,avx512vl,avx2,avx")]
+#[target_feature(enable = "avx512f,avx512vl,avx2,avx,popcnt")]
 pub(super) unsafe fn rows<const D: usize>(
     xi: &[f64; D],
     hi_own: f64,
@@ -77,9 +77,9 @@ pub(super) unsafe fn rows<const D: usize>(
 /// `hi_own` (positions and h gathered from `x` and `h`), in the candidates' order.
 ///
 /// # Safety
-/// The CPU has AVX-512F and AVX-512VL; every candidate is below `x.len()` and `h.len()`,
+/// The CPU has AVX-512F, AVX-512VL and POPCNT; every candidate is below `x.len()` and `h.len()`,
 /// and `D x.len()` fits an i32.
-#[target_feature(enable = "avx512f,avx512vl,avx2,avx")]
+#[target_feature(enable = "avx512f,avx512vl,avx2,avx,popcnt")]
 pub(super) unsafe fn near<const D: usize>(
     xi: &[f64; D],
     hi_own: f64,
