@@ -38,6 +38,11 @@ macro_rules! by_shape {
 }
 
 impl Kernel {
+    /// The normalisation sigma_d (for pair loops that evaluate the shape themselves).
+    pub(crate) fn sigma(&self) -> f64 {
+        self.sigma
+    }
+
     pub fn new(kind: KernelKind, dim: usize) -> Kernel {
         let sigma = match (kind, dim) {
             // Monaghan & Lattanzio (1985); seed 000, seed 002 eq. 6.

@@ -66,6 +66,13 @@ pub fn kinematics<const D: usize>(
             .min(p.mass.len())
             .min(p.rho.len()),
     };
+    // The cubic spline in 2D and 3D on AVX-512: the pair loop in registers (see
+    // `kinematics_avx512`; the same bits). Its gathers take i32 offsets.
+    #[cfg(target_arch = "x86_64")]
+    let cubic_wide = super::isa::isa() == super::isa::Isa::Avx512
+        && k.kind == crate::scenario::KernelKind::CubicSpline
+        && (D == 2 || D == 3)
+        && D * src.bound < i32::MAX as usize;
     let one = |ln: &mut Lanes<D>, i: usize| -> Kin<D> {
         let xi = p.x[i];
         let vi = p.v[i];
@@ -87,7 +94,39 @@ pub fn kinematics<const D: usize>(
             h: hi,
             rho: p.rho[i],
         };
-        for chunk in nl.of(i).chunks(CHUNK) {
+        #[cfg(target_arch = "x86_64")]
+        if cubic_wide {
+            let list = nl.of(i);
+            let largest = list.iter().copied().max().unwrap_or(0) as usize;
+            assert!(
+                list.is_empty() || largest < src.bound,
+                "neighbour index out of range"
+            );
+            let (sa, sm, ss, sx) = (&mut ln.sa, &mut ln.sm, &mut ln.ss, &mut ln.sx);
+            // SAFETY: AVX-512 and D x bound < 2^31 (cubic_wide); every index below the bound.
+            unsafe {
+                use super::kinematics_avx512::cubic_pairs;
+                match (gc, ws) {
+                    (false, false) => {
+                        cubic_pairs::<D, false, false>(&own, &src, list, &k, sa, sm, ss, sx)
+                    }
+                    (false, true) => {
+                        cubic_pairs::<D, false, true>(&own, &src, list, &k, sa, sm, ss, sx)
+                    }
+                    (true, false) => {
+                        cubic_pairs::<D, true, false>(&own, &src, list, &k, sa, sm, ss, sx)
+                    }
+                    (true, true) => {
+                        cubic_pairs::<D, true, true>(&own, &src, list, &k, sa, sm, ss, sx)
+                    }
+                }
+            }
+        }
+        #[cfg(target_arch = "x86_64")]
+        let chunks = if cubic_wide { &[][..] } else { nl.of(i) };
+        #[cfg(not(target_arch = "x86_64"))]
+        let chunks = nl.of(i);
+        for chunk in chunks.chunks(CHUNK) {
             // Gather the chunk into lanes, then the kernel of every pair in one vectorised
             // loop, then the sums lane by lane.
             match (gc, ws) {
@@ -182,22 +221,22 @@ pub fn kinematics<const D: usize>(
 }
 
 /// What pass 1 needs of particle i itself.
-struct Own<const D: usize> {
-    x: [f64; D],
-    v: [f64; D],
-    h: f64,
-    rho: f64,
+pub(super) struct Own<const D: usize> {
+    pub x: [f64; D],
+    pub v: [f64; D],
+    pub h: f64,
+    pub rho: f64,
 }
 
 /// The particle arrays pass 1 reads of the neighbours.
-struct Src<'a, const D: usize> {
-    x: &'a [[f64; D]],
-    v: &'a [[f64; D]],
-    h: &'a [f64],
-    m: &'a [f64],
-    rho: &'a [f64],
+pub(super) struct Src<'a, const D: usize> {
+    pub x: &'a [[f64; D]],
+    pub v: &'a [[f64; D]],
+    pub h: &'a [f64],
+    pub m: &'a [f64],
+    pub rho: &'a [f64],
     /// The shortest of the slices above.
-    bound: usize,
+    pub bound: usize,
 }
 
 /// One chunk of neighbours in lanes: x_ij, v_ij, h_ij, m_j and rho_j gathered, then W_ij,

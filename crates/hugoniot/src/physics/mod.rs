@@ -11,6 +11,8 @@
 pub mod artificial_stress;
 pub mod isa;
 pub mod kinematics;
+#[cfg(target_arch = "x86_64")]
+mod kinematics_avx512;
 pub mod momentum_energy;
 pub mod monaghan_viscosity;
 pub mod scratch;
