@@ -90,9 +90,45 @@ fn run_on(text: &str, isa: Isa) -> (String, String, u64) {
     )
 }
 
+/// A 2D steel bar on a mirror wall with XSPH and the gradient correction (the kernel sums
+/// of pass 1, and pass 2's sums over the wall's ghosts).
+const BAR_2D: &str = r#"
+title = "2D bar on a mirror wall"
+dimension = 2
+[time]
+end = 1.0e-6
+cfl = 0.3
+output_every = 5.0e-7
+history_every = 1.0e-7
+[sph]
+kernel = "cubic_spline"
+h_factor = 1.5
+variable_h = true
+viscosity = { alpha = 0.5, beta = 0.5, eta = 0.1 }
+xsph = 0.5
+gradient_correction = true
+[materials.steel]
+density = 7850.0
+eos = { model = "mie_gruneisen", c0 = 3630.0, s = 1.8, gamma0 = 1.81 }
+strength = { model = "elastic_perfectly_plastic", shear_modulus = 8.0e10, yield_stress = 6.0e8 }
+[[bodies]]
+name = "bar"
+material = "steel"
+shape = { box = { min = [-2.0e-3, 2.0e-4], max = [2.0e-3, 8.2e-3] } }
+spacing = 4.0e-4
+velocity = [0.0, -300.0]
+[[walls]]
+name = "wall"
+point = [0.0, 0.0]
+normal = [0.0, 1.0]
+contact = { model = "mirror" }
+[output]
+directory = "unused"
+"#;
+
 #[test]
 fn every_vector_path_gives_the_same_bits() {
-    for (name, text) in [("impact", IMPACT), ("bird", BIRD)] {
+    for (name, text) in [("impact", IMPACT), ("bird", BIRD), ("bar_2d", BAR_2D)] {
         let base = run_on(text, Isa::Baseline);
         assert!(base.0.lines().count() > 3, "{name}: no history");
         for isa in [Isa::Avx2, Isa::Avx512] {
