@@ -14,6 +14,8 @@ pub mod kinematics;
 #[cfg(target_arch = "x86_64")]
 mod kinematics_avx512;
 pub mod momentum_energy;
+#[cfg(target_arch = "x86_64")]
+mod momentum_energy_avx512;
 pub mod monaghan_viscosity;
 pub mod scratch;
 

@@ -46,37 +46,37 @@ pub fn momentum_energy<const D: usize>(
 }
 
 /// What pass 2 needs of particle i itself.
-struct Own<const D: usize> {
-    x: [f64; D],
-    v: [f64; D],
-    h: f64,
-    c: f64,
-    alpha: f64,
-    rho: f64,
-    p: f64,
+pub(super) struct Own<const D: usize> {
+    pub x: [f64; D],
+    pub v: [f64; D],
+    pub h: f64,
+    pub c: f64,
+    pub alpha: f64,
+    pub rho: f64,
+    pub p: f64,
     /// sigma_i = -p_i I + S_i (with strength).
-    sig: [[f64; D]; D],
+    pub sig: [[f64; D]; D],
     /// L_i (with the gradient correction).
-    l: [[f64; D]; D],
+    pub l: [[f64; D]; D],
 }
 
 /// The particle arrays pass 2 reads of the neighbours.
-struct Src<'a, const D: usize> {
-    x: &'a [[f64; D]],
-    v: &'a [[f64; D]],
-    h: &'a [f64],
-    c: &'a [f64],
-    rho: &'a [f64],
-    p: &'a [f64],
-    m: &'a [f64],
-    s: &'a [[f64; 6]],
-    l: &'a [[[f64; D]; D]],
+pub(super) struct Src<'a, const D: usize> {
+    pub x: &'a [[f64; D]],
+    pub v: &'a [[f64; D]],
+    pub h: &'a [f64],
+    pub c: &'a [f64],
+    pub rho: &'a [f64],
+    pub p: &'a [f64],
+    pub m: &'a [f64],
+    pub s: &'a [[f64; 6]],
+    pub l: &'a [[[f64; D]; D]],
     /// Empty without the viscosity switch.
-    alpha: &'a [f64],
-    beta: f64,
-    inv_alpha_max: f64,
+    pub alpha: &'a [f64],
+    pub beta: f64,
+    pub inv_alpha_max: f64,
     /// The shortest of the slices above that the pass reads.
-    bound: usize,
+    pub bound: usize,
 }
 
 /// Gathers the neighbours `idx` into lanes 0..idx.len(), in loops the compiler can turn into
@@ -232,7 +232,7 @@ impl<const D: usize> Lanes<D> {
 
 /// The component of sigma stored as [xx, yy, zz, xy, yz, zx] at row a, column b.
 #[inline(always)]
-const fn comp(a: usize, b: usize) -> usize {
+pub(super) const fn comp(a: usize, b: usize) -> usize {
     if a == b {
         a
     } else {
@@ -464,6 +464,16 @@ fn run<const D: usize, const GC: bool, const STR: bool>(
         inv_alpha_max,
         bound,
     };
+    // The cubic spline in 2D and 3D on AVX-512, without the switch and the artificial
+    // stress: the pair loop in registers (see `momentum_energy_avx512`; the same bits). Its
+    // gathers take i32 offsets.
+    #[cfg(target_arch = "x86_64")]
+    let cubic_wide = super::isa::isa() == super::isa::Isa::Avx512
+        && k.kind == crate::scenario::KernelKind::CubicSpline
+        && (D == 2 || D == 3)
+        && !switched
+        && prm.artificial_stress.is_none()
+        && 9 * src.bound < i32::MAX as usize;
     let one = |ln: &mut Lanes<D>, i: usize| -> ([f64; D], f64, f64, [f64; D], [f64; D]) {
         let xi = p.x[i];
         let vi = p.v[i];
@@ -490,6 +500,28 @@ fn run<const D: usize, const GC: bool, const STR: bool>(
         let mut max_mu = 0.0f64;
         ln.sacc = [[0.0; W]; D];
         ln.sde = [0.0; W];
+        #[cfg(target_arch = "x86_64")]
+        if cubic_wide {
+            let list = nl.of(i);
+            let largest = list.iter().copied().max().unwrap_or(0) as usize;
+            assert!(
+                list.is_empty() || largest < src.bound,
+                "pass 2: neighbour index {largest} beyond the particle arrays ({})",
+                src.bound
+            );
+            // SAFETY: AVX-512 and 9 x bound < 2^31 (cubic_wide); every index below the bound.
+            let out = unsafe {
+                super::momentum_energy_avx512::cubic_pairs::<D, GC, STR>(
+                    &own, &src, list, &k, visc.eta, visc.alpha, visc.beta, split,
+                )
+            };
+            let mut acc_total = [0.0; D];
+            for a in 0..D {
+                acc_total[a] = out.sacc[a].iter().sum();
+            }
+            let de = out.sde.iter().sum();
+            return (acc_total, de, out.mu_max, out.acc_wall, out.acc_wall_av);
+        }
         for chunk in nl.of(i).chunks(CHUNK) {
             let len = chunk.len();
             lane_arithmetic_isa::<D, GC, STR>(&own, &src, chunk, ln, &k, visc.eta);
