@@ -126,9 +126,44 @@ contact = { model = "mirror" }
 directory = "unused"
 "#;
 
+/// A 2D gelatine block (no strength) with the cubic spline on a mirror wall, without the
+/// gradient correction: pass 2's pressure-only sums.
+const FLUID_2D: &str = r#"
+title = "2D gelatine block on a mirror wall"
+dimension = 2
+[time]
+end = 1.0e-6
+cfl = 0.3
+output_every = 5.0e-7
+history_every = 1.0e-7
+[sph]
+kernel = "cubic_spline"
+h_factor = 1.3
+variable_h = true
+viscosity = { alpha = 1.0, beta = 1.0, eta = 0.1 }
+[[bodies]]
+name = "block"
+material = "gelatine"
+shape = { box = { min = [-2.0e-3, 1.0e-4], max = [2.0e-3, 6.1e-3] } }
+spacing = 4.0e-4
+velocity = [0.0, -200.0]
+[[walls]]
+name = "wall"
+point = [0.0, 0.0]
+normal = [0.0, 1.0]
+contact = { model = "mirror" }
+[output]
+directory = "unused"
+"#;
+
 #[test]
 fn every_vector_path_gives_the_same_bits() {
-    for (name, text) in [("impact", IMPACT), ("bird", BIRD), ("bar_2d", BAR_2D)] {
+    for (name, text) in [
+        ("impact", IMPACT),
+        ("bird", BIRD),
+        ("bar_2d", BAR_2D),
+        ("fluid_2d", FLUID_2D),
+    ] {
         let base = run_on(text, Isa::Baseline);
         assert!(base.0.lines().count() > 3, "{name}: no history");
         for isa in [Isa::Avx2, Isa::Avx512] {
