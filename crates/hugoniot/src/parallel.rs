@@ -33,11 +33,11 @@ impl KeepAwake {
     pub fn start() -> Self {
         let stop = Arc::new(AtomicBool::new(false));
         let owner = rayon::current_thread_index();
-        if owner.is_some() {
-            for _ in 1..rayon::current_num_threads() {
-                let stop = stop.clone();
-                rayon::spawn(move || poll(&stop, owner));
-            }
+        if owner.is_some() && rayon::current_num_threads() > 1 {
+            // One job on every worker of the pool (a spawned job could be taken by the
+            // owner's own queue and lost); the owner's returns at once.
+            let stop = stop.clone();
+            rayon::spawn_broadcast(move |_| poll(&stop, owner));
         }
         KeepAwake { stop }
     }
@@ -50,8 +50,8 @@ impl Drop for KeepAwake {
 }
 
 fn poll(stop: &AtomicBool, owner: Option<usize>) {
-    // The thread that started the guard may pick this job up while it waits for a loop to
-    // finish: it must not poll there (it would never get back to its own work).
+    // The thread that started the guard runs its copy while it waits for a loop to finish:
+    // it must not poll there (it would never get back to its own work).
     if rayon::current_thread_index() == owner {
         return;
     }
