@@ -769,7 +769,7 @@ fn run_dim<const D: usize>(
     // counters and the walls' records at the start of a step, taken every GOOD_EVERY steps
     // (a copy of the whole state each step cost 5% of a 3D run). One buffer, reused.
     let mut good = Encoder::default();
-    let mut good_step = sim.steps;
+    let mut good_step = sim.steps + 1;
     let mut steps_here = 0u64;
     let tiny = 1e-12 * end;
     while sim.time < end - tiny {
@@ -786,7 +786,8 @@ fn run_dim<const D: usize>(
         }
         if steps_here.is_multiple_of(GOOD_EVERY) {
             encode_state(&mut good, &mut sim, &mut ctr, &mut walls_rec);
-            good_step = sim.steps;
+            // The state after `steps` steps is the start of the next one.
+            good_step = sim.steps + 1;
             if good.buf.capacity() > good.buf.len() + good.buf.len() / 16 {
                 // The buffer grew by doubling: give back the slack (up to half of it), which
                 // would otherwise cost as much memory per particle as the copy itself.

@@ -325,6 +325,19 @@ fn an_unstable_run_stops_with_a_diagnosis_and_the_last_good_state() {
         assert!(msg.contains(needle), "no `{needle}` in: {msg}");
     }
     assert!(*step > 0 && detail.position.len() == 1);
+    // The last good state is the start of a step at most 10 before the failing one, and
+    // the message says which.
+    let RunError::Unstable { good_step, .. } = &e else {
+        unreachable!()
+    };
+    assert!(
+        *good_step <= *step && *good_step + 10 > *step,
+        "good step {good_step}, failing step {step}"
+    );
+    assert!(
+        msg.contains(&format!("the start of step {good_step})")),
+        "{msg}"
+    );
     // Every snapshot in the series and the last good one hold finite numbers only.
     let (snap, ckpt) = last_good.clone().expect("the last good state is written");
     assert!(ckpt.is_file());
