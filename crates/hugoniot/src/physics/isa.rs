@@ -112,6 +112,16 @@ pub fn isa() -> Isa {
     })
 }
 
+/// Whether the pair loops written in AVX-512 intrinsics (`kinematics_avx512`,
+/// `momentum_energy_avx512`: the cubic spline in 2D and 3D) serve a kernel in `dim`
+/// dimensions: the instruction set in use is AVX-512 (x86-64 only).
+pub(crate) fn cubic_avx512(k: &crate::kernel::Kernel, dim: usize) -> bool {
+    cfg!(target_arch = "x86_64")
+        && isa() == Isa::Avx512
+        && k.kind == crate::scenario::KernelKind::CubicSpline
+        && (dim == 2 || dim == 3)
+}
+
 /// Defines `$name`, which calls `$body` (an `#[inline(always)]` function) compiled for the
 /// instruction set `isa()` picks. The arguments are passed through unchanged.
 macro_rules! lane_dispatch {

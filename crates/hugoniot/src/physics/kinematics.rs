@@ -68,11 +68,7 @@ pub fn kinematics<const D: usize>(
     };
     // The cubic spline in 2D and 3D on AVX-512: the pair loop in registers (see
     // `kinematics_avx512`; the same bits). Its gathers take i32 offsets.
-    #[cfg(target_arch = "x86_64")]
-    let cubic_wide = super::isa::isa() == super::isa::Isa::Avx512
-        && k.kind == crate::scenario::KernelKind::CubicSpline
-        && (D == 2 || D == 3)
-        && D * src.bound < i32::MAX as usize;
+    let cubic_wide = super::isa::cubic_avx512(&k, D) && D * src.bound < i32::MAX as usize;
     let one = |ln: &mut Lanes<D>, i: usize| -> Kin<D> {
         let xi = p.x[i];
         let vi = p.v[i];
@@ -94,7 +90,6 @@ pub fn kinematics<const D: usize>(
             h: hi,
             rho: p.rho[i],
         };
-        #[cfg(target_arch = "x86_64")]
         if cubic_wide {
             let list = nl.of(i);
             let largest = list.iter().copied().max().unwrap_or(0) as usize;
@@ -104,6 +99,7 @@ pub fn kinematics<const D: usize>(
             );
             let (sa, sm, ss, sx) = (&mut ln.sa, &mut ln.sm, &mut ln.ss, &mut ln.sx);
             // SAFETY: AVX-512 and D x bound < 2^31 (cubic_wide); every index below the bound.
+            #[cfg(target_arch = "x86_64")]
             unsafe {
                 use super::kinematics_avx512::cubic_pairs;
                 match (gc, ws) {
@@ -122,11 +118,7 @@ pub fn kinematics<const D: usize>(
                 }
             }
         }
-        #[cfg(target_arch = "x86_64")]
-        let chunks = if cubic_wide { &[][..] } else { nl.of(i) };
-        #[cfg(not(target_arch = "x86_64"))]
-        let chunks = nl.of(i);
-        for chunk in chunks.chunks(CHUNK) {
+        for chunk in nl.of(i).chunks(CHUNK).filter(|_| !cubic_wide) {
             // Gather the chunk into lanes, then the kernel of every pair in one vectorised
             // loop, then the sums lane by lane.
             match (gc, ws) {

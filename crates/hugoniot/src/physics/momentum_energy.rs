@@ -467,13 +467,12 @@ fn run<const D: usize, const GC: bool, const STR: bool>(
     // The cubic spline in 2D and 3D on AVX-512, without the switch and the artificial
     // stress: the pair loop in registers (see `momentum_energy_avx512`; the same bits). Its
     // gathers take i32 offsets.
-    #[cfg(target_arch = "x86_64")]
-    let cubic_wide = super::isa::isa() == super::isa::Isa::Avx512
-        && k.kind == crate::scenario::KernelKind::CubicSpline
-        && (D == 2 || D == 3)
+    let cubic_wide = super::isa::cubic_avx512(&k, D)
         && !switched
         && prm.artificial_stress.is_none()
         && 9 * src.bound < i32::MAX as usize;
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = cubic_wide;
     let one = |ln: &mut Lanes<D>, i: usize| -> ([f64; D], f64, f64, [f64; D], [f64; D]) {
         let xi = p.x[i];
         let vi = p.v[i];
