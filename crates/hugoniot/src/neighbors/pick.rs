@@ -9,13 +9,8 @@
 //! support as SUPPORT/2 (h_i + h_j) + delta), so the same lists in the same order.
 
 use crate::kernel::SUPPORT;
+use crate::physics::avx512::{append_kept, live};
 use std::arch::x86_64::*;
-
-/// The mask of the first `n` (<= 8) lanes.
-#[inline(always)]
-fn first(n: usize) -> __mmask8 {
-    ((1u32 << n) - 1) as __mmask8
-}
 
 /// Append to `idx` the members `members[lo..hi]` of every range whose positions (columns
 /// `pos`, h `hs`, both indexed like `members`) are within the support plus `delta` of the
@@ -50,7 +45,7 @@ pub(super) unsafe fn rows<const D: usize>(
     for &(lo, hi) in ranges {
         let mut s = lo;
         while s < hi {
-            let lanes = first((hi - s).min(8));
+            let lanes = live((hi - s).min(8));
             let mut r2 = _mm512_setzero_pd();
             for c in 0..D {
                 let p = _mm512_maskz_loadu_pd(lanes, pos[c].as_ptr().add(s));
@@ -62,11 +57,7 @@ pub(super) unsafe fn rows<const D: usize>(
             let near = _mm512_mask_cmp_pd_mask::<_CMP_LT_OQ>(lanes, r2, _mm512_mul_pd(sup, sup));
             let j = _mm256_maskz_loadu_epi32(lanes, members.as_ptr().add(s) as *const i32);
             let keep = _mm256_mask_cmpneq_epi32_mask(near, j, mev);
-            _mm256_storeu_si256(
-                out.add(end) as *mut __m256i,
-                _mm256_maskz_compress_epi32(keep, j),
-            );
-            end += keep.count_ones() as usize;
+            end = append_kept(out, end, keep, j);
             s += 8;
         }
     }
@@ -98,7 +89,7 @@ pub(super) unsafe fn near<const D: usize>(
     let stride = _mm256_set1_epi32(D as i32);
     let mut s = 0;
     while s < cand.len() {
-        let lanes = first((cand.len() - s).min(8));
+        let lanes = live((cand.len() - s).min(8));
         let j = _mm256_maskz_loadu_epi32(lanes, cand.as_ptr().add(s) as *const i32);
         let at = _mm256_mullo_epi32(j, stride);
         let mut r2 = _mm512_setzero_pd();
@@ -110,11 +101,7 @@ pub(super) unsafe fn near<const D: usize>(
         let hj = _mm512_mask_i32gather_pd::<8>(_mm512_setzero_pd(), lanes, j, h.as_ptr());
         let sup = _mm512_mul_pd(half, _mm512_add_pd(hv, hj));
         let keep = _mm512_mask_cmp_pd_mask::<_CMP_LT_OQ>(lanes, r2, _mm512_mul_pd(sup, sup));
-        _mm256_storeu_si256(
-            out.add(end) as *mut __m256i,
-            _mm256_maskz_compress_epi32(keep, j),
-        );
-        end += keep.count_ones() as usize;
+        end = append_kept(out, end, keep, j);
         s += 8;
     }
     idx.set_len(end);

@@ -7,6 +7,7 @@
 //! `shape_of`, element by element, and pair q of a list goes to partial sum q mod 8 as
 //! there: the same bits (test `vector_paths`).
 
+use super::avx512::{cubic_pieces, distance, live, pair_differences};
 use super::kinematics::{Own, Src};
 use crate::kernel::Kernel;
 use std::arch::x86_64::*;
@@ -33,7 +34,6 @@ pub(super) unsafe fn cubic_pairs<const D: usize, const GC: bool, const WS: bool>
     let zero = _mm512_setzero_pd();
     let one = _mm512_set1_pd(1.0);
     let half = _mm512_set1_pd(0.5);
-    let two = _mm512_set1_pd(2.0);
     let quarter = _mm512_set1_pd(0.25);
     let m075 = _mm512_set1_pd(-0.75);
     let three = _mm512_set1_pd(3.0);
@@ -53,28 +53,15 @@ pub(super) unsafe fn cubic_pairs<const D: usize, const GC: bool, const WS: bool>
     let mut b = 0;
     while b < len {
         let n = (len - b).min(8);
-        let live: __mmask8 = ((1u32 << n) - 1) as __mmask8;
+        let live = live(n);
         let j = _mm256_maskz_loadu_epi32(live, idx.as_ptr().add(b) as *const i32);
         let jd = _mm256_mullo_epi32(j, stride);
-        let mut x = [zero; D];
-        let mut v = [zero; D];
-        for a in 0..D {
-            let xj = _mm512_mask_i32gather_pd::<8>(zero, live, jd, xb.add(a));
-            let vj = _mm512_mask_i32gather_pd::<8>(zero, live, jd, vb.add(a));
-            x[a] = _mm512_sub_pd(ox[a], xj);
-            v[a] = _mm512_sub_pd(ov[a], vj);
-        }
+        let (mut x, mut v) = pair_differences(&ox, &ov, xb, vb, live, jd);
         let hj = _mm512_mask_i32gather_pd::<8>(one, live, j, src.h.as_ptr());
         let mj = _mm512_mask_i32gather_pd::<8>(zero, live, j, src.m.as_ptr());
         let rj = _mm512_mask_i32gather_pd::<8>(one, live, j, src.rho.as_ptr());
         let h = _mm512_mul_pd(half, _mm512_add_pd(oh, hj));
-        let mut r2 = zero;
-        for xa in x.iter() {
-            r2 = _mm512_add_pd(r2, _mm512_mul_pd(*xa, *xa));
-        }
-        let r = _mm512_sqrt_pd(r2);
-        let pos = _mm512_cmp_pd_mask::<_CMP_GT_OQ>(r, zero);
-        let r_s = _mm512_mask_blend_pd(pos, one, r);
+        let (_, r, pos, r_s) = distance(&x);
         let rho_bar = if WS {
             _mm512_mul_pd(half, _mm512_add_pd(orho, rj))
         } else {
@@ -93,11 +80,7 @@ pub(super) unsafe fn cubic_pairs<const D: usize, const GC: bool, const WS: bool>
         let ih2 = _mm512_mul_pd(ih, ih);
         let pw = if D == 2 { ih2 } else { _mm512_mul_pd(ih, ih2) };
         let norm = _mm512_mul_pd(sigma, pw);
-        let q = _mm512_mul_pd(r, ih);
-        let t = _mm512_max_pd(_mm512_sub_pd(two, q), zero);
-        let u = _mm512_max_pd(_mm512_sub_pd(one, q), zero);
-        let t2 = _mm512_mul_pd(t, t);
-        let u2 = _mm512_mul_pd(u, u);
+        let (t, u, t2, u2) = cubic_pieces(r, ih);
         let s = _mm512_sub_pd(
             _mm512_mul_pd(_mm512_mul_pd(quarter, t2), t),
             _mm512_mul_pd(u2, u),

@@ -9,6 +9,8 @@
 //! order, so any thread count gives the same bits.
 
 pub mod artificial_stress;
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod avx512;
 pub mod isa;
 pub mod kinematics;
 #[cfg(target_arch = "x86_64")]

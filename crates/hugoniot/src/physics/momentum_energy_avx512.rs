@@ -9,6 +9,7 @@
 //! sum q mod 8 as there, and the wall sums run pair by pair in list order: the same bits
 //! (test `vector_paths`).
 
+use super::avx512::{cubic_pieces, distance, live, pair_differences};
 use super::momentum_energy::{comp, Own, Src};
 use crate::kernel::Kernel;
 use std::arch::x86_64::*;
@@ -45,7 +46,6 @@ pub(super) unsafe fn cubic_pairs<const D: usize, const GC: bool, const STR: bool
     let sign = _mm512_set1_pd(-0.0);
     let one = _mm512_set1_pd(1.0);
     let half = _mm512_set1_pd(0.5);
-    let two = _mm512_set1_pd(2.0);
     let m075 = _mm512_set1_pd(-0.75);
     let three = _mm512_set1_pd(3.0);
     let sigma = _mm512_set1_pd(k.sigma());
@@ -75,21 +75,10 @@ pub(super) unsafe fn cubic_pairs<const D: usize, const GC: bool, const STR: bool
     let mut b = 0;
     while b < len {
         let n = (len - b).min(8);
-        let live: __mmask8 = ((1u32 << n) - 1) as __mmask8;
+        let live = live(n);
         let j = _mm256_maskz_loadu_epi32(live, idx.as_ptr().add(b) as *const i32);
         let jd = _mm256_mullo_epi32(j, by_d);
-        let mut x = [zero; D];
-        let mut v = [zero; D];
-        for a in 0..D {
-            x[a] = _mm512_sub_pd(
-                ox[a],
-                _mm512_mask_i32gather_pd::<8>(zero, live, jd, xb.add(a)),
-            );
-            v[a] = _mm512_sub_pd(
-                ov[a],
-                _mm512_mask_i32gather_pd::<8>(zero, live, jd, vb.add(a)),
-            );
-        }
+        let (x, v) = pair_differences(&ox, &ov, xb, vb, live, jd);
         let hj = _mm512_mask_i32gather_pd::<8>(one, live, j, src.h.as_ptr());
         let cj = _mm512_mask_i32gather_pd::<8>(zero, live, j, src.c.as_ptr());
         let rj = _mm512_mask_i32gather_pd::<8>(one, live, j, src.rho.as_ptr());
@@ -117,13 +106,7 @@ pub(super) unsafe fn cubic_pairs<const D: usize, const GC: bool, const STR: bool
                 l[q] = _mm512_mask_i32gather_pd::<8>(zero, live, jl, lb.add(q));
             }
         }
-        let mut r2 = zero;
-        for xa in x.iter() {
-            r2 = _mm512_add_pd(r2, _mm512_mul_pd(*xa, *xa));
-        }
-        let r = _mm512_sqrt_pd(r2);
-        let pos = _mm512_cmp_pd_mask::<_CMP_GT_OQ>(r, zero);
-        let r_s = _mm512_mask_blend_pd(pos, one, r);
+        let (r2, r, pos, r_s) = distance(&x);
         let den = _mm512_add_pd(r2, _mm512_mul_pd(_mm512_mul_pd(eta2, h), h));
         let rr = _mm512_mul_pd(orho, rj);
         let hr = _mm512_mul_pd(h, r_s);
@@ -146,13 +129,8 @@ pub(super) unsafe fn cubic_pairs<const D: usize, const GC: bool, const STR: bool
             _mm512_mul_pd(ih2, ih2)
         };
         let norm = _mm512_mul_pd(sigma, pw);
-        let q = _mm512_mul_pd(r, ih);
-        let t = _mm512_max_pd(_mm512_sub_pd(two, q), zero);
-        let u = _mm512_max_pd(_mm512_sub_pd(one, q), zero);
-        let ds = _mm512_add_pd(
-            _mm512_mul_pd(m075, _mm512_mul_pd(t, t)),
-            _mm512_mul_pd(three, _mm512_mul_pd(u, u)),
-        );
+        let (_, _, t2, u2) = cubic_pieces(r, ih);
+        let ds = _mm512_add_pd(_mm512_mul_pd(m075, t2), _mm512_mul_pd(three, u2));
         let f = _mm512_maskz_mov_pd(pos, _mm512_mul_pd(_mm512_mul_pd(norm, ds), ir));
         let mut g: [__m512d; D] = std::array::from_fn(|a| _mm512_mul_pd(f, x[a]));
         if GC {
