@@ -845,13 +845,25 @@ mod tests {
         })
     }
 
-    fn check<const D: usize>() {
-        let n = 600;
-        let mut r = pseudo_random(n * (D + 1), 7 + D as u64);
-        let x: Vec<[f64; D]> = (0..n)
+    /// `count` positions in the unit box and their h in [h0, h0 + dh), from the seed; and
+    /// the generator, to draw on from there.
+    fn cloud<const D: usize>(
+        count: usize,
+        seed: u64,
+        h0: f64,
+        dh: f64,
+    ) -> (Vec<[f64; D]>, Vec<f64>, impl Iterator<Item = f64>) {
+        let mut r = pseudo_random(usize::MAX, seed);
+        let x: Vec<[f64; D]> = (0..count)
             .map(|_| std::array::from_fn(|_| r.next().unwrap()))
             .collect();
-        let h: Vec<f64> = (0..n).map(|_| 0.03 + 0.04 * r.next().unwrap()).collect();
+        let h: Vec<f64> = (0..count).map(|_| h0 + dh * r.next().unwrap()).collect();
+        (x, h, r)
+    }
+
+    fn check<const D: usize>() {
+        let n = 600;
+        let (x, h, _) = cloud::<D>(n, 7 + D as u64, 0.03, 0.04);
         let fast = NeighborList::build(&x, &h, n);
         let slow = NeighborList::brute_force(&x, &h, n);
         for i in 0..n {
@@ -893,13 +905,7 @@ mod tests {
 
     fn skin_check<const D: usize>() {
         let (n, ghosts) = (500, 100);
-        let mut r = pseudo_random(usize::MAX, 11 + D as u64);
-        let mut x: Vec<[f64; D]> = (0..n + ghosts)
-            .map(|_| std::array::from_fn(|_| r.next().unwrap()))
-            .collect();
-        let h: Vec<f64> = (0..n + ghosts)
-            .map(|_| 0.03 + 0.04 * r.next().unwrap())
-            .collect();
+        let (mut x, h, mut r) = cloud::<D>(n + ghosts, 11 + D as u64, 0.03, 0.04);
         let mut nl = NeighborList::default();
         assert!(nl.update(&x, &h, n, 0.2), "the first update searches");
         same_sets(&nl, &x, &h, n);
@@ -948,13 +954,7 @@ mod tests {
         fn lists<const D: usize>(isa: Isa) -> Vec<NeighborList> {
             force_isa(Some(isa));
             let (n, ghosts) = (700, 150);
-            let mut r = pseudo_random(usize::MAX, 5 + D as u64);
-            let mut x: Vec<[f64; D]> = (0..n + ghosts)
-                .map(|_| std::array::from_fn(|_| r.next().unwrap()))
-                .collect();
-            let h: Vec<f64> = (0..n + ghosts)
-                .map(|_| 0.02 + 0.05 * r.next().unwrap())
-                .collect();
+            let (mut x, h, mut r) = cloud::<D>(n + ghosts, 5 + D as u64, 0.02, 0.05);
             let mut out = vec![NeighborList::build(&x, &h, n)];
             let mut nl = NeighborList::default();
             for _ in 0..3 {
