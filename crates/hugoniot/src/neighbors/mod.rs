@@ -539,7 +539,8 @@ impl NeighborList {
     }
 
     /// These lists: the pairs of `candidates` within the support, in the candidates' order,
-    /// then those with the ghosts.
+    /// then those with the ghosts. `candidates` are a search over the first `candidates.n`
+    /// particles of x (`rebuild_with`), so they index only those.
     fn filter<const D: usize>(
         &mut self,
         candidates: &NeighborList,
@@ -548,15 +549,12 @@ impl NeighborList {
         ghosts: Option<&Ghosts<D>>,
     ) {
         self.n = candidates.n;
-        // The compress pick gathers with i32 offsets (D per particle) and reads unchecked.
+        // The compress pick gathers with i32 offsets (D per particle) and reads unchecked:
+        // the candidates are a search over the first `candidates.n` particles, so every
+        // index is below that.
         let wide = compress_pick()
             && D * x.len() < i32::MAX as usize
-            && (0..candidates.n).into_par_iter().all(|i| {
-                candidates
-                    .of(i)
-                    .last()
-                    .is_none_or(|&j| (j as usize) < x.len().min(h.len()))
-            });
+            && candidates.n <= x.len().min(h.len());
         fill(
             &mut self.blocks,
             &mut self.starts,
@@ -566,8 +564,8 @@ impl NeighborList {
                 let cand = candidates.of(i);
                 #[cfg(target_arch = "x86_64")]
                 if wide {
-                    // SAFETY: AVX-512 (above), every candidate below x.len() and h.len()
-                    // (each list is sorted: its last is its largest), D x.len() < 2^31.
+                    // SAFETY: AVX-512 (above), every candidate below candidates.n <= x.len(),
+                    // h.len(), and D x.len() < 2^31.
                     unsafe { pick::near::<D>(&x[i], h[i], x, h, cand, idx) };
                     if let Some(g) = ghosts {
                         g.search(&x[i], h[i], x, h, idx);
