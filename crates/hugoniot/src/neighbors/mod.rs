@@ -13,18 +13,38 @@ use rayon::prelude::*;
 
 #[cfg(target_arch = "x86_64")]
 mod pick;
+#[cfg(target_arch = "x86_64")]
+mod pick_avx2;
 
-/// Whether the pick of `pick` (AVX-512 compress) is used: the instruction set the pair loops
-/// use is AVX-512 (`HUGONIOT_SIMD` narrows it for both), and the CPU counts bits.
+/// Which packed pick the search and the skin's filter use, if any: `pick` (AVX-512
+/// compress) or `pick_avx2` (a byte shuffle), by the instruction set the pair loops use
+/// (`HUGONIOT_SIMD` narrows it for both), where the CPU counts bits. Otherwise the portable
+/// path: a byte mask, then a branch-free pick.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Pick {
+    Portable,
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+    Avx2,
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+    Avx512,
+}
+
 #[inline]
-fn compress_pick() -> bool {
+fn packed_pick() -> Pick {
     #[cfg(target_arch = "x86_64")]
     {
-        crate::physics::isa::isa() == crate::physics::isa::Isa::Avx512
-            && std::arch::is_x86_feature_detected!("popcnt")
+        use crate::physics::isa::{isa, Isa};
+        if !std::arch::is_x86_feature_detected!("popcnt") {
+            return Pick::Portable;
+        }
+        match isa() {
+            Isa::Avx512 => Pick::Avx512,
+            Isa::Avx2 => Pick::Avx2,
+            Isa::Baseline => Pick::Portable,
+        }
     }
     #[cfg(not(target_arch = "x86_64"))]
-    false
+    Pick::Portable
 }
 
 /// Particles sorted into cells of edge `cell` (sorted keys; a cell's members are found
@@ -430,7 +450,7 @@ impl NeighborList {
         let hs = &sorted[D * col..(D + 1) * col];
         let n_query = self.n;
         let (blocks, starts, shift) = (&mut self.blocks, &mut self.starts, &mut self.shift);
-        let wide = compress_pick();
+        let packed = packed_pick();
         fill(
             blocks,
             starts,
@@ -447,15 +467,26 @@ impl NeighborList {
                     rc.cell = key;
                 }
                 #[cfg(target_arch = "x86_64")]
-                if wide {
-                    // SAFETY: `compress_pick` saw AVX-512; the ranges index `members`, and
-                    // the columns are longer still.
-                    unsafe {
-                        pick::rows::<D>(
-                            &xi, hi, delta, &pos, hs, members, &rc.ranges, i as u32, idx,
-                        )
-                    };
-                    return;
+                match packed {
+                    // SAFETY: `packed_pick` saw the instruction set and POPCNT; the ranges
+                    // index `members`, and the columns are longer still.
+                    Pick::Avx512 => {
+                        unsafe {
+                            pick::rows::<D>(
+                                &xi, hi, delta, &pos, hs, members, &rc.ranges, i as u32, idx,
+                            )
+                        };
+                        return;
+                    }
+                    Pick::Avx2 => {
+                        unsafe {
+                            pick_avx2::rows::<D>(
+                                &xi, hi, delta, &pos, hs, members, &rc.ranges, i as u32, idx,
+                            )
+                        };
+                        return;
+                    }
+                    Pick::Portable => {}
                 }
                 let total: usize = rc
                     .ranges
@@ -552,9 +583,11 @@ impl NeighborList {
         // The compress pick gathers with i32 offsets (D per particle) and reads unchecked:
         // the candidates are a search over the first `candidates.n` particles, so every
         // index is below that.
-        let wide = compress_pick()
-            && D * x.len() < i32::MAX as usize
-            && candidates.n <= x.len().min(h.len());
+        let packed = if D * x.len() < i32::MAX as usize && candidates.n <= x.len().min(h.len()) {
+            packed_pick()
+        } else {
+            Pick::Portable
+        };
         fill(
             &mut self.blocks,
             &mut self.starts,
@@ -563,10 +596,16 @@ impl NeighborList {
             |keep: &mut Vec<u8>, i, idx| {
                 let cand = candidates.of(i);
                 #[cfg(target_arch = "x86_64")]
-                if wide {
-                    // SAFETY: AVX-512 (above), every candidate below candidates.n <= x.len(),
-                    // h.len(), and D x.len() < 2^31.
-                    unsafe { pick::near::<D>(&x[i], h[i], x, h, cand, idx) };
+                if packed != Pick::Portable {
+                    // SAFETY: the instruction set and POPCNT (above), every candidate below
+                    // candidates.n <= x.len(), h.len(), and D x.len() < 2^31.
+                    unsafe {
+                        if packed == Pick::Avx512 {
+                            pick::near::<D>(&x[i], h[i], x, h, cand, idx)
+                        } else {
+                            pick_avx2::near::<D>(&x[i], h[i], x, h, cand, idx)
+                        }
+                    };
                     if let Some(g) = ghosts {
                         g.search(&x[i], h[i], x, h, idx);
                     }
@@ -965,9 +1004,12 @@ mod tests {
             force_isa(None);
             out
         }
-        assert_eq!(lists::<1>(Isa::Baseline), lists::<1>(Isa::Avx512));
-        assert_eq!(lists::<2>(Isa::Baseline), lists::<2>(Isa::Avx512));
-        assert_eq!(lists::<3>(Isa::Baseline), lists::<3>(Isa::Avx512));
+        // Where the CPU lacks an instruction set, `force_isa` falls back to the widest it has.
+        for wide in [Isa::Avx2, Isa::Avx512] {
+            assert_eq!(lists::<1>(Isa::Baseline), lists::<1>(wide), "{wide:?}");
+            assert_eq!(lists::<2>(Isa::Baseline), lists::<2>(wide), "{wide:?}");
+            assert_eq!(lists::<3>(Isa::Baseline), lists::<3>(wide), "{wide:?}");
+        }
     }
 
     #[test]
