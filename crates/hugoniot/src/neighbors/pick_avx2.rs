@@ -118,6 +118,23 @@ pub(super) unsafe fn rows<const D: usize>(
     idx.set_len(end);
 }
 
+/// base[at] for the four offsets `at` (f64), by scalar loads: on Zen 3 a vector gather of
+/// four costs more than four loads.
+///
+/// # Safety
+/// Every offset lies within the allocation at `base`.
+#[inline]
+#[target_feature(enable = "avx2,avx")]
+unsafe fn gather4(base: *const f64, at: __m128i) -> __m256d {
+    let ld = |k: i32| *base.offset(k as isize);
+    _mm256_set_pd(
+        ld(_mm_extract_epi32::<3>(at)),
+        ld(_mm_extract_epi32::<2>(at)),
+        ld(_mm_extract_epi32::<1>(at)),
+        ld(_mm_extract_epi32::<0>(at)),
+    )
+}
+
 /// `pick::near` on AVX2: append to `idx` the candidates `cand` within the support of the
 /// particle at `xi` with h `hi_own` (positions and h gathered from `x` and `h`), in the
 /// candidates' order.
@@ -144,6 +161,8 @@ pub(super) unsafe fn near<const D: usize>(
     let stride = _mm_set1_epi32(D as i32);
     let zero = _mm256_setzero_pd();
     let mut s = 0;
+    // Lanes past the candidates load index 0 (in bounds: there is a candidate) and are
+    // masked out of `keep`.
     while s < cand.len() {
         let (l64, l32) = live4((cand.len() - s).min(4));
         let lanes = _mm256_castsi256_pd(l64);
@@ -151,11 +170,11 @@ pub(super) unsafe fn near<const D: usize>(
         let at = _mm_mullo_epi32(j, stride);
         let mut r2 = zero;
         for c in 0..D {
-            let p = _mm256_mask_i32gather_pd::<8>(zero, base.add(c), at, lanes);
+            let p = gather4(base.add(c), at);
             let d = _mm256_sub_pd(xv[c], p);
             r2 = _mm256_add_pd(r2, _mm256_mul_pd(d, d));
         }
-        let hj = _mm256_mask_i32gather_pd::<8>(zero, h.as_ptr(), j, lanes);
+        let hj = gather4(h.as_ptr(), j);
         let sup = _mm256_mul_pd(half, _mm256_add_pd(hv, hj));
         let near = _mm256_cmp_pd::<_CMP_LT_OQ>(r2, _mm256_mul_pd(sup, sup));
         let keep = _mm256_movemask_pd(_mm256_and_pd(near, lanes));
