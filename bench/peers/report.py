@@ -95,6 +95,24 @@ def lammps(work, n):
     }
 
 
+def cpu_model():
+    """The CPU as /proc/cpuinfo names it, with the x86 family and model (they tell AMD's
+    generations apart: family 25 model 1 is Zen 3, family 26 Zen 5), or 'unknown'."""
+    try:
+        fields = {}
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if ":" in line:
+                    k, v = line.split(":", 1)
+                    fields.setdefault(k.strip(), v.strip())
+        name = fields.get("model name", "unknown")
+        if "cpu family" in fields and "model" in fields:
+            name += f" (family {fields['cpu family']}, model {fields['model']})"
+        return name
+    except OSError:
+        return "unknown"
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--work", required=True)
@@ -155,7 +173,8 @@ def main():
                   f"{(f'{pr:.2f}' if pr else '-'):>18}")
     print()
     print("PySPH particles: the 1407 bar particles it integrates (its 80 plate particles are sources only).")
-    print("The machine may be shared: the figures are as noisy as its load.")
+    print(f"Machine: {cpu_model()}, {os.cpu_count()} cores. It may be shared: the figures are as noisy as")
+    print("its load, and they compare only with figures from the same machine.")
 
     bench = None
     if a.bench_json and os.path.exists(a.bench_json):
@@ -165,6 +184,7 @@ def main():
         "note": "particle-steps/s over each code's own time-loop timer; see bench/peers/README.md",
         "work_directory": a.work,
         "cpu_count": os.cpu_count(),
+        "cpu": cpu_model(),
         "load_average": os.getloadavg(),
         "runs": rows,
         "ratios": ratios,

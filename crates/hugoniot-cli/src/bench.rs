@@ -362,11 +362,40 @@ pub fn row(m: &Measurement, base: Option<&Measurement>) -> String {
     s
 }
 
+/// The CPU as Linux names it (`/proc/cpuinfo`: model name, with the x86 family and model,
+/// which tell AMD's generations apart), or "unknown".
+pub fn cpu_model() -> String {
+    let info = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
+    let field = |key: &str| {
+        info.lines()
+            .find(|l| l.split(':').next().map(str::trim) == Some(key))
+            .and_then(|l| l.split_once(':'))
+            .map(|(_, v)| v.trim().to_string())
+    };
+    match (field("model name"), field("cpu family"), field("model")) {
+        (Some(name), Some(fam), Some(model)) => format!("{name} (family {fam}, model {model})"),
+        (Some(name), _, _) => name,
+        _ => "unknown".to_string(),
+    }
+}
+
+/// The line printed above the table: the CPU, the threads available and the vector
+/// instructions the pair loops use. Figures compare only on the same machine.
+pub fn machine_line(available_threads: usize) -> String {
+    format!(
+        "machine: {}, {available_threads} threads; pair loops on {} (HUGONIOT_SIMD narrows it)\n",
+        cpu_model(),
+        hugoniot::physics::isa::isa().name()
+    )
+}
+
 /// The JSON document `--json` writes.
 pub fn json(runs: &[Measurement], available_threads: usize) -> serde_json::Value {
     serde_json::json!({
         "hugoniot_version": env!("CARGO_PKG_VERSION"),
         "available_threads": available_threads,
+        "cpu": cpu_model(),
+        "vector_instructions": hugoniot::physics::isa::isa().name(),
         "stages": StageTimes::NAMES,
         "note": "memory_per_particle_bytes is the process's peak resident set (VmHWM) over \
                  the particle count: the peak was reset before each run where \

@@ -261,6 +261,7 @@ fn cmd_bench(
         None if all > 1 => vec![1, all],
         None => vec![1],
     };
+    print!("{}", bench::machine_line(all));
     print!("{}", bench::header());
     let mut runs = Vec::new();
     for c in cases {

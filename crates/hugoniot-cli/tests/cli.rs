@@ -1303,6 +1303,19 @@ fn bench_plate_1d_writes_json() {
         serde_json::from_slice(&std::fs::read(dir.path().join("bench.json")).unwrap()).unwrap();
     let runs = doc["runs"].as_array().expect("runs array");
     assert_eq!(runs.len(), 1, "{doc}");
+    // The machine the figures are from: the CPU and the pair loops' instruction set.
+    let isa = doc["vector_instructions"]
+        .as_str()
+        .expect("vector_instructions");
+    assert!(["baseline", "avx2", "avx512"].contains(&isa), "{doc}");
+    assert!(doc["cpu"].as_str().is_some_and(|c| !c.is_empty()), "{doc}");
+    assert!(
+        out.lines()
+            .next()
+            .is_some_and(|l| l.starts_with("machine: ") && l.contains(isa)),
+        "no machine line first:\n{}",
+        describe(&o)
+    );
     let r = &runs[0];
     assert_eq!(r["case"], "plate-1d", "{r}");
     assert_eq!(r["dimension"].as_u64(), Some(1), "{r}");
