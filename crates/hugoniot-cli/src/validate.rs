@@ -769,6 +769,19 @@ fn v5(full: bool, dir: &Path, rows: &mut Vec<Row>) -> Result<()> {
                 seed: Some(5.1),
             });
         }
+        // The centre node as seed 003 reads its plate (8 mm elements, the node force over
+        // 64 mm^2; README), which is how the seed's 5.1 MPa was read.
+        if let Some(v) = ss.metrics.get("wall.wall.steady_pressure_node") {
+            rows.push(Row {
+                case: "V5",
+                quantity: "steady state: centre node (seed 003's plate reading)".into(),
+                unit: "MPa",
+                computed: v / 1e6,
+                reference: Some(0.5 * 1040.0 * 100.0 * 100.0 / 1e6),
+                check: Check::Info,
+                seed: Some(5.1),
+            });
+        }
     } else {
         eprintln!(
             "V5: the steady-state case (80 000 particles, about 35 minutes) runs with --full"

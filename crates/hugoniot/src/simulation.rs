@@ -178,6 +178,8 @@ impl<const D: usize> Simulation<D> {
             c.vec(&mut s.cells);
             c.usize(&mut s.contacts);
             c.val(&mut s.centre_viscous);
+            c.val(&mut s.centre_node);
+            c.val(&mut s.centre_node_viscous);
         }
         c.nested(&mut self.wall_impulse);
         c.val(&mut self.contact_work);

@@ -46,6 +46,9 @@ struct WallRecord {
     centre: Vec<f64>,
     /// The artificial-viscosity part of `centre`, Pa.
     centre_viscous: Vec<f64>,
+    /// The centre node's pressure (seed 003's reading, `walls`), and its viscous part, Pa.
+    node: Vec<f64>,
+    node_viscous: Vec<f64>,
     projectile: Option<Projectile>,
     /// [T/3, 2T/3].
     window: Option<(f64, f64)>,
@@ -92,6 +95,8 @@ impl WallRecorder {
                 "centre_pressure_Pa",
                 "contacts",
                 "centre_viscous_pressure_Pa",
+                "centre_node_pressure_Pa",
+                "centre_node_viscous_pressure_Pa",
             ]
             .iter()
             .map(|s| s.to_string())
@@ -115,6 +120,8 @@ impl WallRecorder {
                 t: Vec::new(),
                 centre: Vec::new(),
                 centre_viscous: Vec::new(),
+                node: Vec::new(),
+                node_viscous: Vec::new(),
                 projectile,
                 window,
                 window_sum: vec![0.0; wall.gauge.len()],
@@ -135,6 +142,8 @@ impl WallRecorder {
             c.vec(&mut rec.t);
             c.vec(&mut rec.centre);
             c.vec(&mut rec.centre_viscous);
+            c.vec(&mut rec.node);
+            c.vec(&mut rec.node_viscous);
             c.vec(&mut rec.window_sum);
             c.val(&mut rec.window_time);
             let mut has = rec.last.is_some() as u8;
@@ -179,10 +188,14 @@ impl WallRecorder {
                 centre,
                 s.contacts as f64,
                 s.centre_viscous,
+                s.centre_node,
+                s.centre_node_viscous,
             ])?;
             rec.t.push(sim.time);
             rec.centre.push(centre);
             rec.centre_viscous.push(s.centre_viscous);
+            rec.node.push(s.centre_node);
+            rec.node_viscous.push(s.centre_node_viscous);
             if let (Some((a, b)), Some((t0, c0))) = (rec.window, rec.last.as_ref()) {
                 // The part of [t0, t] inside the window, with the trapezoid of the two ends.
                 let (lo, hi) = (t0.max(a), sim.time.min(b));
@@ -223,7 +236,9 @@ impl WallRecorder {
     /// pressure low-passed at 1 MHz), and, for a projectile of a linear Us-up material,
     /// `.p_h` (Wilbeck, Pa), `.shock_duration` (s the 1 MHz centre pressure stays above
     /// p_H / 2), `.steady_pressure` (Pa, mean over [T/3, 2T/3]) with `.steady_window_start`
-    /// and `.steady_window_end`.
+    /// and `.steady_window_end`, `.steady_pressure_viscous` (its artificial-viscosity part),
+    /// and `.steady_pressure_node` (the centre node's mean, as seed 003 reads its plate) with
+    /// `.steady_pressure_node_viscous`.
     pub fn finish<const D: usize>(
         &mut self,
         sim: &Simulation<D>,
@@ -284,6 +299,13 @@ impl WallRecorder {
                     if let Some(v) = wall_gauge::window_mean(&rec.t, &rec.centre_viscous, a, b) {
                         // How much of it is the artificial viscosity of the wall pairs.
                         metrics.insert(key("steady_pressure_viscous"), v);
+                    }
+                    // The same mean of the centre node, as seed 003 reads its plate.
+                    if let Some(v) = wall_gauge::window_mean(&rec.t, &rec.node, a, b) {
+                        metrics.insert(key("steady_pressure_node"), v);
+                    }
+                    if let Some(v) = wall_gauge::window_mean(&rec.t, &rec.node_viscous, a, b) {
+                        metrics.insert(key("steady_pressure_node_viscous"), v);
                     }
                     metrics.insert(key("steady_window_start"), a);
                     metrics.insert(key("steady_window_end"), b);

@@ -272,6 +272,11 @@ fn the_gauge_separates_the_viscous_part_of_a_mirror_wall() {
         "viscous part at rest {}",
         viscous.last().unwrap()
     );
+    // In 1D the wall is a point: the centre node reads what the centre cell reads.
+    let node = column(&csv, "centre_node_pressure_Pa");
+    let node_viscous = column(&csv, "centre_node_viscous_pressure_Pa");
+    assert_eq!(node, total);
+    assert_eq!(node_viscous, viscous);
 }
 
 fn column(csv: &str, name: &str) -> Vec<f64> {
@@ -326,6 +331,21 @@ fn quarter_model_gives_the_full_model_answer() {
     );
     assert!(worst < 0.01 * p_h);
     assert!(worst_force < 0.01 * peak_force);
+    // The centre node (seed 003's reading) likewise, from the images across both planes.
+    let (nq, nf) = (
+        column(&wq, "centre_node_pressure_Pa"),
+        column(&wf, "centre_node_pressure_Pa"),
+    );
+    let worst_node = nq
+        .iter()
+        .zip(&nf)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        nf.iter().cloned().fold(0.0, f64::max) > 0.5 * p_h,
+        "the node sees the shock"
+    );
+    assert!(worst_node < 0.01 * p_h, "centre node: {worst_node} Pa apart");
     let (pq, pf) = (
         column(
             &std::fs::read_to_string(dq.path().join("probes.csv")).unwrap(),

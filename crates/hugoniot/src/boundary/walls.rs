@@ -32,6 +32,14 @@
 //! (centred on `point`), divided by the cell area (seed 003 Fig. 7). With symmetry planes
 //! every contact force is also deposited at its mirror images, so the cells read what the
 //! full model's wall would.
+//!
+//! Beside the cells, the gauge reads the centre *node* as seed 003 reads its plate (section
+//! 5.5): there the wall is a finite-element mesh of square elements of the cell's edge, each
+//! element hands its contact forces to its corner nodes with the bilinear shape functions,
+//! and the centre node's force is divided by one element's area. So the node reads the
+//! normal forces within one cell edge of the wall point, each weighted by the tent
+//! (1 - |u|/cell)(1 - |w|/cell), over the cell area: a weighted mean over twice the cell's
+//! edge, where the centre cell is a plain mean over the cell.
 
 use crate::boundary::symmetry::Symmetry;
 use crate::math::{dot, Vector};
@@ -97,6 +105,21 @@ impl Gauge {
         Some(idx(w, self.counts[1])? * self.counts[0] + idx(u, self.counts[0])?)
     }
 
+    /// The weight of a force at in-plane coordinates (u, w) in the centre node's reading:
+    /// the bilinear tent (1 - |u|/cell)(1 - |w|/cell), 0 beyond one cell edge (in 2D only
+    /// u; in 1D 1).
+    pub fn node_weight(&self, u: f64, w: f64, dim: usize) -> f64 {
+        if dim == 1 || self.cell == 0.0 {
+            return 1.0;
+        }
+        let hat = |x: f64| (1.0 - x.abs() / self.cell).max(0.0);
+        if dim == 2 {
+            hat(u)
+        } else {
+            hat(u) * hat(w)
+        }
+    }
+
     /// In-plane coordinates of a cell's centre.
     pub fn cell_centre(&self, c: usize) -> (f64, f64) {
         let (a, b) = (c % self.counts[0], c / self.counts[0]);
@@ -123,6 +146,10 @@ pub struct WallSample {
     /// The part of the centre cell's pressure that is the artificial viscosity between
     /// the particles and their mirror images, Pa (mirror walls; 0 for the others).
     pub centre_viscous: f64,
+    /// The centre node's pressure, as seed 003's plate mesh reads it (module notes), Pa.
+    pub centre_node: f64,
+    /// Its artificial-viscosity part, Pa (mirror walls; 0 for the others).
+    pub centre_node_viscous: f64,
 }
 
 impl<const D: usize> Wall<D> {
@@ -311,6 +338,9 @@ pub fn apply_walls<const D: usize>(
             for x in symmetry.images(&p.x[i]) {
                 s.force_normal_full += fn_;
                 let (u, w) = wall.in_plane(&x);
+                let nw = wall.gauge.node_weight(u, w, D);
+                s.centre_node += nw * fn_;
+                s.centre_node_viscous += nw * fn_av;
                 if let Some(c) = wall.gauge.cell_of(u, w) {
                     s.cells[c] += fn_;
                     if c == wall.gauge.centre() {
@@ -323,6 +353,8 @@ pub fn apply_walls<const D: usize>(
             *c /= wall.gauge.area;
         }
         s.centre_viscous /= wall.gauge.area;
+        s.centre_node /= wall.gauge.area;
+        s.centre_node_viscous /= wall.gauge.area;
         samples.push(s);
     }
     samples
@@ -451,6 +483,34 @@ mod tests {
         for a in tangents(&n) {
             assert!(dot(&a, &n).abs() < 1e-15);
             assert!((dot(&a, &a) - 1.0).abs() < 1e-15);
+        }
+    }
+
+    /// The centre node reads a uniform pressure exactly, and the mean of a linear one
+    /// (the tent is symmetric and integrates to one cell area); nothing beyond one cell.
+    #[test]
+    fn the_centre_node_reads_a_uniform_and_a_linear_pressure() {
+        let w = Wall::<3>::new(&spec(vec![0.0, 0.0, 1.0], None), &[[0.0; 3]], 1e-3);
+        let g = &w.gauge;
+        let cell = g.cell;
+        assert_eq!(g.node_weight(0.0, 0.0, 3), 1.0);
+        assert_eq!(g.node_weight(cell, 0.0, 3), 0.0);
+        assert_eq!(g.node_weight(0.5 * cell, 0.5 * cell, 3), 0.25);
+        assert_eq!(g.node_weight(0.5 * cell, 7.0, 2), 0.5);
+        // Forces p dA on a lattice of 20 sites per cell edge over two cells each way.
+        let n = 20;
+        let dx = cell / n as f64;
+        for (p0, slope) in [(5.2e6, 0.0), (5.2e6, 1.0e9)] {
+            let mut sum = 0.0;
+            for a in -2 * n..=2 * n {
+                for b in -2 * n..=2 * n {
+                    let (u, v) = (a as f64 * dx, b as f64 * dx);
+                    let p = p0 + slope * (u + 0.5 * v);
+                    sum += g.node_weight(u, v, 3) * p * dx * dx;
+                }
+            }
+            let read = sum / g.area;
+            assert!((read / p0 - 1.0).abs() < 1e-12, "{p0} + {slope} u: {read}");
         }
     }
 
