@@ -345,7 +345,10 @@ fn quarter_model_gives_the_full_model_answer() {
         nf.iter().cloned().fold(0.0, f64::max) > 0.5 * p_h,
         "the node sees the shock"
     );
-    assert!(worst_node < 0.01 * p_h, "centre node: {worst_node} Pa apart");
+    assert!(
+        worst_node < 0.01 * p_h,
+        "centre node: {worst_node} Pa apart"
+    );
     let (pq, pf) = (
         column(
             &std::fs::read_to_string(dq.path().join("probes.csv")).unwrap(),

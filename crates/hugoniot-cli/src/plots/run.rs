@@ -604,16 +604,34 @@ fn plot_walls(dir: &Path, plots: &Path) -> Result<Vec<PathBuf>> {
         let (tf, pf) = hugoniot::diagnostics::wall_gauge::low_pass(&t, &p, 1.0e6);
         let us = |v: &[f64]| v.iter().map(|x| x * 1e6).collect::<Vec<_>>();
         let mpa = |v: &[f64]| v.iter().map(|x| x / 1e6).collect::<Vec<_>>();
-        let series = vec![
+        let mut series = vec![
             Series::new("centre cell", us(&t), mpa(&p)),
             Series::new("centre cell, 1 MHz low-pass", us(&tf), mpa(&pf)),
         ];
+        // The centre node (seed 003's plate reading), on a projectile long enough for a
+        // steady state (older runs have no such column).
+        if let (Some(nc), Some(_)) = (
+            csv.col("centre_node_pressure_Pa"),
+            metric(&name, "steady_pressure"),
+        ) {
+            series.push(Series::new(
+                "centre node (seed 003's reading)",
+                us(&t),
+                mpa(&csv.column(nc)),
+            ));
+        }
         let mut hlines = Vec::new();
         if let Some(p_h) = metric(&name, "p_h") {
             hlines.push(("Wilbeck p_H".to_string(), p_h / 1e6));
         }
         if let Some(ps) = metric(&name, "steady_pressure") {
             hlines.push(("steady mean [T/3, 2T/3]".to_string(), ps / 1e6));
+            if let Some(pn) = metric(&name, "steady_pressure_node") {
+                hlines.push(("the node's steady mean".to_string(), pn / 1e6));
+            }
+            if let Some(pw) = metric(&name, "steady_pressure_wilbeck") {
+                hlines.push(("Wilbeck rho v^2/2".to_string(), pw / 1e6));
+            }
         }
         let path = plots.join(format!("wall_{name}_centre.png"));
         line_chart(
