@@ -279,6 +279,14 @@ fn the_gauge_separates_the_viscous_part_of_a_mirror_wall() {
     assert_eq!(node_viscous, viscous);
 }
 
+/// The largest |a_k - b_k|.
+fn largest_difference(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
 fn column(csv: &str, name: &str) -> Vec<f64> {
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
@@ -304,20 +312,12 @@ fn quarter_model_gives_the_full_model_answer() {
     let (tq, tf) = (column(&wq, "time_s"), column(&wf, "time_s"));
     assert_eq!(tq.len(), tf.len(), "both take the same steps");
     let p_h = 181.688e6;
-    let worst = cq
-        .iter()
-        .zip(&cf)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max);
+    let worst = largest_difference(&cq, &cf);
     let (fq, ff) = (
         column(&wq, "force_normal_full_N"),
         column(&wf, "force_normal_N"),
     );
-    let worst_force = fq
-        .iter()
-        .zip(&ff)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max);
+    let worst_force = largest_difference(&fq, &ff);
     let peak_force = ff.iter().cloned().fold(0.0, f64::max);
     println!(
         "centre cell: largest difference {:.4} MPa ({:.4}% of p_H); full force: {:.4}% of its peak",
@@ -336,11 +336,7 @@ fn quarter_model_gives_the_full_model_answer() {
         column(&wq, "centre_node_pressure_Pa"),
         column(&wf, "centre_node_pressure_Pa"),
     );
-    let worst_node = nq
-        .iter()
-        .zip(&nf)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max);
+    let worst_node = largest_difference(&nq, &nf);
     assert!(
         nf.iter().cloned().fold(0.0, f64::max) > 0.5 * p_h,
         "the node sees the shock"
@@ -359,11 +355,7 @@ fn quarter_model_gives_the_full_model_answer() {
             "front.pressure",
         ),
     );
-    let worst_probe = pq
-        .iter()
-        .zip(&pf)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max);
+    let worst_probe = largest_difference(&pq, &pf);
     println!(
         "front particle: largest difference {:.4}% of p_H",
         100.0 * worst_probe / p_h

@@ -580,7 +580,7 @@ impl NeighborList {
         ghosts: Option<&Ghosts<D>>,
     ) {
         self.n = candidates.n;
-        // The compress pick gathers with i32 offsets (D per particle) and reads unchecked:
+        // The packed picks gather with i32 offsets (D per particle) and read unchecked:
         // the candidates are a search over the first `candidates.n` particles, so every
         // index is below that.
         let packed = if D * x.len() < i32::MAX as usize && candidates.n <= x.len().min(h.len()) {
