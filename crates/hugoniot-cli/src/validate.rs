@@ -738,12 +738,14 @@ fn v5(full: bool, dir: &Path, rows: &mut Vec<Row>) -> Result<()> {
             .get("wall.wall.steady_pressure")
             .copied()
             .ok_or_else(|| anyhow!("V5 steady state: no steady_pressure"))?;
+        // Wilbeck's steady pressure rho0 v^2 / 2 of gelatine at 100 m/s, MPa.
+        let wilbeck = 0.5 * 1040.0 * 100.0 * 100.0 / 1e6;
         rows.push(Row {
             case: "V5",
             quantity: "steady state 100 m/s: centre cell (8 mm) over [T/3, 2T/3]".into(),
             unit: "MPa",
             computed: steady / 1e6,
-            reference: Some(0.5 * 1040.0 * 100.0 * 100.0 / 1e6),
+            reference: Some(wilbeck),
             check: Check::Relative(0.05),
             seed: Some(5.1),
         });
@@ -764,7 +766,7 @@ fn v5(full: bool, dir: &Path, rows: &mut Vec<Row>) -> Result<()> {
                 quantity: "steady state: centre cell less that viscous part".into(),
                 unit: "MPa",
                 computed: (steady - v) / 1e6,
-                reference: Some(0.5 * 1040.0 * 100.0 * 100.0 / 1e6),
+                reference: Some(wilbeck),
                 check: Check::Info,
                 seed: Some(5.1),
             });
@@ -777,7 +779,7 @@ fn v5(full: bool, dir: &Path, rows: &mut Vec<Row>) -> Result<()> {
                 quantity: "steady state: centre node (seed 003's plate reading)".into(),
                 unit: "MPa",
                 computed: v / 1e6,
-                reference: Some(0.5 * 1040.0 * 100.0 * 100.0 / 1e6),
+                reference: Some(wilbeck),
                 check: Check::Info,
                 seed: Some(5.1),
             });

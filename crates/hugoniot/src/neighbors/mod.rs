@@ -600,10 +600,9 @@ impl NeighborList {
                     // SAFETY: the instruction set and POPCNT (above), every candidate below
                     // candidates.n <= x.len(), h.len(), and D x.len() < 2^31.
                     unsafe {
-                        if packed == Pick::Avx512 {
-                            pick::near::<D>(&x[i], h[i], x, h, cand, idx)
-                        } else {
-                            pick_avx2::near::<D>(&x[i], h[i], x, h, cand, idx)
+                        match packed {
+                            Pick::Avx512 => pick::near::<D>(&x[i], h[i], x, h, cand, idx),
+                            _ => pick_avx2::near::<D>(&x[i], h[i], x, h, cand, idx),
                         }
                     };
                     if let Some(g) = ghosts {
