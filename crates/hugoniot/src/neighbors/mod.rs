@@ -55,12 +55,18 @@ pub struct CellGrid<const D: usize> {
     dims: [u64; D],
     /// A query covers the cells within `reach` of its own along each axis.
     reach: i64,
-    /// (cell key, particle index), sorted (empty when the dense table is used).
-    entries: Vec<(u64, u32)>,
-    /// Dense table, when the box has few enough cells: the particles of cell k are
-    /// `members[start[k]..start[k + 1]]`, in increasing index.
-    start: Vec<u32>,
+    /// The particle indices in cell order (by cell key, then index).
     members: Vec<u32>,
+    /// Dense table, when the box has few enough cells: the particles of cell k are
+    /// `members[start[k]..start[k + 1]]`.
+    start: Vec<u32>,
+    /// Otherwise (a sparse box), the cell key of each entry of `members` (sorted): the
+    /// members of a row of cells are found by binary search,
+    keys: Vec<u64>,
+    /// among the entries of the row's column (the cells that differ only along the first
+    /// axis), which are `keys[column[c]..column[c + 1]]` for column c = key / dims[0] (empty
+    /// when even the columns are too many: then among all the keys).
+    column: Vec<u32>,
 }
 
 impl<const D: usize> CellGrid<D> {
@@ -98,9 +104,10 @@ impl<const D: usize> CellGrid<D> {
             cell,
             dims,
             reach: reach.max(1) as i64,
-            entries: Vec::new(),
-            start: Vec::new(),
             members: Vec::new(),
+            start: Vec::new(),
+            keys: Vec::new(),
+            column: Vec::new(),
         };
         let keys: Vec<u64> = x
             .par_iter()
@@ -111,7 +118,12 @@ impl<const D: usize> CellGrid<D> {
             .iter()
             .try_fold(1u64, |a, &d| a.checked_mul(d))
             .unwrap_or(u64::MAX);
-        if cells <= 4 * x.len() as u64 + 4096 {
+        // The dense table costs 8 B a cell (the starts and the fill counters) and passes over
+        // them: it is kept to DENSE_CELLS_PER_PARTICLE cells a particle. A splashing bird's
+        // box outgrows that (V5: 70-80 cells a particle by 0.7 ms, the splash a thin sheet
+        // along the wall); sorted keys with a table of columns then serve.
+        let dense_limit = DENSE_CELLS_PER_PARTICLE * x.len() as u64 + 65536;
+        if cells <= dense_limit {
             // A counting sort: O(N), and a cell's members come out in index order, which
             // is the order the sorted entries give.
             let mut start = vec![0u32; cells as usize + 1];
@@ -131,14 +143,27 @@ impl<const D: usize> CellGrid<D> {
             grid.start = start;
             grid.members = members;
         } else {
-            // A sparse box (say, a splash spread far): sorted keys, found by binary search.
+            // A sparse box (say, debris spread far): sorted keys, found by binary search.
             let mut entries: Vec<(u64, u32)> = keys
                 .into_iter()
                 .enumerate()
                 .map(|(i, k)| (k, i as u32))
                 .collect();
             entries.par_sort_unstable();
-            grid.entries = entries;
+            (grid.keys, grid.members) = entries.into_iter().unzip();
+            // A splash along a wall fills a thin sheet of a wide box: its columns are few
+            // even where its cells are not.
+            let columns = cells / dims[0];
+            if columns <= dense_limit {
+                let mut column = vec![0u32; columns as usize + 1];
+                for &k in &grid.keys {
+                    column[(k / dims[0]) as usize + 1] += 1;
+                }
+                for c in 1..column.len() {
+                    column[c] += column[c - 1];
+                }
+                grid.column = column;
+            }
         }
         grid
     }
@@ -201,29 +226,34 @@ impl<const D: usize> CellGrid<D> {
     #[inline]
     pub fn for_each_candidate(&self, p: &[f64; D], mut f: impl FnMut(usize)) {
         self.for_each_row(p, |key_lo, key_hi| {
-            if !self.start.is_empty() {
-                let (a, b) = (
-                    self.start[key_lo as usize] as usize,
-                    self.start[key_hi as usize + 1] as usize,
-                );
-                for &j in &self.members[a..b] {
-                    f(j as usize);
-                }
-            } else {
-                let start = self.entries.partition_point(|e| e.0 < key_lo);
-                for e in &self.entries[start..] {
-                    if e.0 > key_hi {
-                        break;
-                    }
-                    f(e.1 as usize);
-                }
+            let (a, b) = self.row_range(key_lo, key_hi);
+            for &j in &self.members[a..b] {
+                f(j as usize);
             }
         });
     }
 
-    /// Whether the members are in one dense table (then `candidate_ranges` works).
-    pub fn is_dense(&self) -> bool {
-        !self.start.is_empty()
+    /// The range of `members` that holds the cells key_lo..=key_hi.
+    #[inline]
+    fn row_range(&self, key_lo: u64, key_hi: u64) -> (usize, usize) {
+        if !self.start.is_empty() {
+            (
+                self.start[key_lo as usize] as usize,
+                self.start[key_hi as usize + 1] as usize,
+            )
+        } else {
+            let (first, last) = if self.column.is_empty() {
+                (0, self.keys.len())
+            } else {
+                // A row lies in one column.
+                let c = (key_lo / self.dims[0]) as usize;
+                (self.column[c] as usize, self.column[c + 1] as usize)
+            };
+            let keys = &self.keys[first..last];
+            let lo = keys.partition_point(|&k| k < key_lo);
+            let hi = lo + keys[lo..].partition_point(|&k| k <= key_hi);
+            (first + lo, first + hi)
+        }
     }
 
     /// The particle indices cell by cell (dense table only).
@@ -237,21 +267,22 @@ impl<const D: usize> CellGrid<D> {
         self.key(&self.coords(p))
     }
 
-    /// Dense table only: the candidates of `p` as ranges of `members()`, one per non-empty
-    /// row of cells (the same for every point of one cell), into `out`.
+    /// The candidates of `p` as ranges of `members()`, one per non-empty row of cells (the
+    /// same for every point of one cell), into `out`.
     pub fn candidate_ranges(&self, p: &[f64; D], out: &mut Vec<(usize, usize)>) {
         out.clear();
         self.for_each_row(p, |key_lo, key_hi| {
-            let (lo, hi) = (
-                self.start[key_lo as usize] as usize,
-                self.start[key_hi as usize + 1] as usize,
-            );
+            let (lo, hi) = self.row_range(key_lo, key_hi);
             if hi > lo {
                 out.push((lo, hi));
             }
         });
     }
 }
+
+/// Up to this many cells a particle (plus 65 536), a grid is a dense table of cells;
+/// beyond it, sorted keys.
+const DENSE_CELLS_PER_PARTICLE: u64 = 32;
 
 /// log2 of the particles per block of the neighbour lists for n particles: blocks are the
 /// unit of parallel work of a search, so a case of a thousand particles gets blocks of 32
@@ -267,7 +298,7 @@ fn block_shift(n: usize) -> u32 {
 /// allocate here once the lists have grown to their size.
 #[derive(Debug, Clone, Default)]
 pub struct NeighborList {
-    /// Scratch: positions and h in cell order (see `rebuild_dense`).
+    /// Scratch: positions and h in cell order (see `rebuild_rows`).
     sorted: Vec<f64>,
     blocks: Vec<Vec<u32>>,
     starts: Vec<u32>,
@@ -382,40 +413,14 @@ impl NeighborList {
         let cell = (0.5 * (SUPPORT * h_max + delta)).max(f64::MIN_POSITIVE);
         let grid = CellGrid::with_reach(x, cell, 2);
         self.n = n_query;
-        if grid.is_dense() {
-            self.rebuild_dense(&grid, x, h, delta);
-            return;
-        }
-        fill(
-            &mut self.blocks,
-            &mut self.starts,
-            &mut self.shift,
-            n_query,
-            |_: &mut (), i, idx| {
-                let xi = x[i];
-                let hi = h[i];
-                // No pair is farther than this: most candidates are turned away on the distance
-                // alone, before h_j is read.
-                let reach = SUPPORT * 0.5 * (hi + h_max) + delta;
-                let reach2 = reach * reach;
-                grid.for_each_candidate(&xi, |j| {
-                    let r2 = dist2(&xi, &x[j]);
-                    if r2 < reach2 && j != i {
-                        let support = SUPPORT * 0.5 * (hi + h[j]) + delta;
-                        if r2 < support * support {
-                            idx.push(j as u32);
-                        }
-                    }
-                });
-            },
-        );
+        self.rebuild_rows(&grid, x, h, delta);
     }
 
-    /// `rebuild` over a dense cell table. Positions and h are first copied in the table's
+    /// `rebuild` over a cell grid. Positions and h are first copied in the grid's cell
     /// order (structure of arrays), so each row of candidate cells is a contiguous range:
     /// the distance test of a whole row runs as one vectorised loop into a mask, and the
     /// neighbours are then picked out without a branch. Same lists, same order.
-    fn rebuild_dense<const D: usize>(
+    fn rebuild_rows<const D: usize>(
         &mut self,
         grid: &CellGrid<D>,
         x: &[[f64; D]],
@@ -756,7 +761,7 @@ fn fill<S: Default>(
         });
 }
 
-/// A block's scratch in `rebuild_dense`: the candidate rows of the last cell, and the mask.
+/// A block's scratch in `rebuild_rows`: the candidate rows of the last cell, and the mask.
 #[derive(Default)]
 struct RowCache {
     cell: u64,
@@ -1008,6 +1013,60 @@ mod tests {
             assert_eq!(lists::<1>(Isa::Baseline), lists::<1>(wide), "{wide:?}");
             assert_eq!(lists::<2>(Isa::Baseline), lists::<2>(wide), "{wide:?}");
             assert_eq!(lists::<3>(Isa::Baseline), lists::<3>(wide), "{wide:?}");
+        }
+    }
+
+    /// A particle far away makes the box too large for a dense table: the grid falls back
+    /// to sorted keys, and the lists are still the brute-force ones, the same on every
+    /// instruction set.
+    #[test]
+    fn a_far_flung_particle_gives_a_sparse_grid_and_the_same_lists() {
+        use crate::physics::isa::{force_isa, Isa};
+        // Far along the first axis (few columns of cells), or along the diagonal (in 2D and
+        // 3D, too many columns as well: a binary search over all the keys).
+        fn run<const D: usize>(diagonal: bool) {
+            let n = 600;
+            let (mut x, mut h, _) = cloud::<D>(n, 3 + D as u64, 0.03, 0.04);
+            x.push(std::array::from_fn(|k| {
+                if k == 0 || diagonal {
+                    1.0e6
+                } else {
+                    0.5
+                }
+            }));
+            h.push(0.05);
+            let cell = 0.5 * SUPPORT * 0.07;
+            let grid = CellGrid::with_reach(&x, cell, 2);
+            assert!(
+                grid.start.is_empty() && grid.keys.len() == n + 1,
+                "{D}D: not sparse"
+            );
+            assert_eq!(
+                grid.column.is_empty(),
+                diagonal && D > 1,
+                "{D}D, diagonal {diagonal}: the columns"
+            );
+            let slow = NeighborList::brute_force(&x, &h, n + 1);
+            let mut picks = Vec::new();
+            for isa in [Isa::Baseline, Isa::Avx2, Isa::Avx512] {
+                force_isa(Some(isa));
+                picks.push(NeighborList::build(&x, &h, n + 1));
+                force_isa(None);
+            }
+            for fast in &picks {
+                assert_eq!(fast, &picks[0], "{D}D: the instruction sets differ");
+            }
+            for i in 0..=n {
+                let mut a = picks[0].of(i).to_vec();
+                a.sort_unstable();
+                assert_eq!(a, slow.of(i), "particle {i} in {D}D");
+            }
+            assert!(picks[0].of(n).is_empty());
+        }
+        for diagonal in [false, true] {
+            run::<1>(diagonal);
+            run::<2>(diagonal);
+            run::<3>(diagonal);
         }
     }
 
