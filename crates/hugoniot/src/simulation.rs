@@ -441,9 +441,7 @@ impl<const D: usize> Simulation<D> {
         if self.params.strength {
             // Predictor: S* from S_n with the velocity gradient at the start of the step.
             self.save_strength();
-            let grad = std::mem::take(&mut self.saved.grad_v);
-            self.strength_step(&grad, dt);
-            self.saved.grad_v = grad;
+            self.strength_step(dt, Stage::Predictor);
         }
         self.stage_times.constitutive += clock.lap();
         integrate::kick_drift(&mut self.particles, &self.rates, dt, sum, &mut self.half);
@@ -495,18 +493,7 @@ impl<const D: usize> Simulation<D> {
         self.stage_times.integration += clock.lap();
         if self.params.strength {
             // Corrector: S_{n+1} from S_n with the mean of the start and end gradients.
-            self.restore_strength();
-            let mut grad = std::mem::take(&mut self.saved.grad_v);
-            for (g, new) in grad.iter_mut().zip(&self.rates.grad_v) {
-                let new = pad3(new);
-                for a in 0..3 {
-                    for b in 0..3 {
-                        g[a][b] = 0.5 * (g[a][b] + new[a][b]);
-                    }
-                }
-            }
-            self.strength_step(&grad, dt);
-            self.saved.grad_v = grad;
+            self.strength_step(dt, Stage::Corrector);
         }
         self.update_eos();
         // Only a `max_principal_stress` failure can change what the EOS reads (the damage):
@@ -571,21 +558,18 @@ impl<const D: usize> Simulation<D> {
             .for_each(|(s, g)| *s = pad3(g));
     }
 
-    fn restore_strength(&mut self) {
-        let p = &mut self.particles;
-        let sv = &self.saved;
-        par_copy(&mut p.stress_dev, &sv.stress_dev);
-        par_copy(&mut p.plastic_strain, &sv.plastic_strain);
-        par_copy(&mut p.plastic_strain_rate, &sv.plastic_strain_rate);
-        par_copy(&mut p.temperature, &sv.temperature);
-    }
-
     /// Advance the deviatoric stress, plastic strain and temperature of every particle by
-    /// `dt` with the velocity gradient `grad` (the strength hook, `strength::update`).
-    fn strength_step(&mut self, grad: &[[[f64; 3]; 3]], dt: f64) {
+    /// `dt` from the state saved at the start of the step (the strength hook,
+    /// `strength::update`): the predictor with the velocity gradient saved there, the
+    /// corrector with the mean of that and the current one. Both read the saved state and
+    /// write the particles, so the corrector needs no copy back of the saved state, and the
+    /// mean is taken particle by particle in the same parallel loop.
+    fn strength_step(&mut self, dt: f64, stage: Stage) {
         let mats = &self.materials;
         let p = &mut self.particles;
-        let n = grad.len();
+        let sv = &self.saved;
+        let now = &self.rates.grad_v;
+        let n = sv.grad_v.len();
         p.stress_dev[..n]
             .par_iter_mut()
             .zip(p.plastic_strain[..n].par_iter_mut())
@@ -594,20 +578,29 @@ impl<const D: usize> Simulation<D> {
             .zip(p.rho[..n].par_iter())
             .zip(p.material[..n].par_iter())
             .zip(p.damage[..n].par_iter())
-            .zip(grad.par_iter())
-            .for_each(|(((((((s, eps), rate), temp), &rho), &m), &damage), g)| {
+            .enumerate()
+            .for_each(|(i, ((((((s, eps), rate), temp), &rho), &m), &damage))| {
                 let mat = &mats[m as usize];
-                if damage >= 1.0 && matches!(mat.failure, Failure::MaxPrincipalStress { .. }) {
-                    *s = [0.0; 6];
-                    return;
-                }
                 let mut st = StrengthState {
-                    stress_dev: *s,
-                    plastic_strain: *eps,
-                    plastic_strain_rate: *rate,
-                    temperature: *temp,
+                    stress_dev: sv.stress_dev[i],
+                    plastic_strain: sv.plastic_strain[i],
+                    plastic_strain_rate: sv.plastic_strain_rate[i],
+                    temperature: sv.temperature[i],
                 };
-                strength::update(&mat.strength, mat.specific_heat, rho, g, dt, &mut st);
+                if damage >= 1.0 && matches!(mat.failure, Failure::MaxPrincipalStress { .. }) {
+                    st.stress_dev = [0.0; 6];
+                } else {
+                    let mut g = sv.grad_v[i];
+                    if stage == Stage::Corrector {
+                        let new = pad3(&now[i]);
+                        for a in 0..3 {
+                            for b in 0..3 {
+                                g[a][b] = 0.5 * (g[a][b] + new[a][b]);
+                            }
+                        }
+                    }
+                    strength::update(&mat.strength, mat.specific_heat, rho, &g, dt, &mut st);
+                }
                 *s = st.stress_dev;
                 *eps = st.plastic_strain;
                 *rate = st.plastic_strain_rate;
@@ -728,6 +721,13 @@ impl<const D: usize> Simulation<D> {
             self.neighbors.total_pairs() as f64 / self.len() as f64
         }
     }
+}
+
+/// Which half of the strength update's predictor-corrector step (see `advance`).
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Stage {
+    Predictor,
+    Corrector,
 }
 
 /// The strength state saved at the start of a step (the predictor and the corrector both
