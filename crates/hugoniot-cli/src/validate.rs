@@ -727,7 +727,7 @@ fn v5(full: bool, dir: &Path, rows: &mut Vec<Row>) -> Result<()> {
         &[],
     )?;
     // Steady state (seed 003 section 5.5): d 50 mm, l 100 mm at 0.8 mm, 80 000 particles
-    // and some 5000 steps (about 35 minutes on 2 cores): --full only.
+    // and 4715 steps (about 7 minutes on 2 cores of a Zen 3): --full only.
     if full {
         let d = dir.join("steady_100");
         let text = example("bird_steady_state")?.replace("end = 1.2e-3 ", "end = 7.0e-4 ");
@@ -786,7 +786,7 @@ fn v5(full: bool, dir: &Path, rows: &mut Vec<Row>) -> Result<()> {
         }
     } else {
         eprintln!(
-            "V5: the steady-state case (80 000 particles, about 35 minutes) runs with --full"
+            "V5: the steady-state case (80 000 particles, about 7 minutes on 2 cores) runs with --full"
         );
     }
     for v in [75.0, 150.0, 200.0, 250.0] {
