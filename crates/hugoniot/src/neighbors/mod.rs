@@ -256,7 +256,7 @@ impl<const D: usize> CellGrid<D> {
         }
     }
 
-    /// The particle indices cell by cell (dense table only).
+    /// The particle indices in cell order (by cell key, then index).
     pub fn members(&self) -> &[u32] {
         &self.members
     }
