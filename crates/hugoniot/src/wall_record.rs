@@ -296,16 +296,16 @@ impl WallRecorder {
             if let Some((a, b)) = rec.window {
                 if let Some(mean) = wall_gauge::window_mean(&rec.t, &rec.centre, a, b) {
                     metrics.insert(key("steady_pressure"), mean);
-                    if let Some(v) = wall_gauge::window_mean(&rec.t, &rec.centre_viscous, a, b) {
-                        // How much of it is the artificial viscosity of the wall pairs.
-                        metrics.insert(key("steady_pressure_viscous"), v);
-                    }
-                    // The same mean of the centre node, as seed 003 reads its plate.
-                    if let Some(v) = wall_gauge::window_mean(&rec.t, &rec.node, a, b) {
-                        metrics.insert(key("steady_pressure_node"), v);
-                    }
-                    if let Some(v) = wall_gauge::window_mean(&rec.t, &rec.node_viscous, a, b) {
-                        metrics.insert(key("steady_pressure_node_viscous"), v);
+                    // The same mean of how much of it is the artificial viscosity of the wall
+                    // pairs, and of the centre node (as seed 003 reads its plate) and its part.
+                    for (name, series) in [
+                        ("steady_pressure_viscous", &rec.centre_viscous),
+                        ("steady_pressure_node", &rec.node),
+                        ("steady_pressure_node_viscous", &rec.node_viscous),
+                    ] {
+                        if let Some(v) = wall_gauge::window_mean(&rec.t, series, a, b) {
+                            metrics.insert(key(name), v);
+                        }
                     }
                     metrics.insert(key("steady_window_start"), a);
                     metrics.insert(key("steady_window_end"), b);
