@@ -726,67 +726,13 @@ fn v5(full: bool, dir: &Path, rows: &mut Vec<Row>) -> Result<()> {
         &energy_series,
         &[],
     )?;
-    // Steady state (seed 003 section 5.5): d 50 mm, l 100 mm at 0.8 mm, 80 000 particles
-    // and 4715 steps (about 7 minutes on 2 cores of a Zen 3): --full only.
+    // Steady state (seed 003 section 5.5): d 50 mm, l 100 mm at 0.8 mm, 80 000 particles,
+    // at 100, 150 and 200 m/s (about 7, 5 and 4 minutes on 2 cores of a Zen 3): --full only.
     if full {
-        let d = dir.join("steady_100");
-        let text = example("bird_steady_state")?.replace("end = 1.2e-3 ", "end = 7.0e-4 ");
-        let ss = run_case(&text, &d)?;
-        crate::plots::plot_run(&d, &[])?;
-        let steady = ss
-            .metrics
-            .get("wall.wall.steady_pressure")
-            .copied()
-            .ok_or_else(|| anyhow!("V5 steady state: no steady_pressure"))?;
-        // Wilbeck's steady pressure rho0 v^2 / 2 of gelatine at 100 m/s, MPa.
-        let wilbeck = 0.5 * 1040.0 * 100.0 * 100.0 / 1e6;
-        rows.push(Row {
-            case: "V5",
-            quantity: "steady state 100 m/s: centre cell (8 mm) over [T/3, 2T/3]".into(),
-            unit: "MPa",
-            computed: steady / 1e6,
-            reference: Some(wilbeck),
-            check: Check::Relative(0.05),
-            seed: Some(5.1),
-        });
-        // The part of that reading that is the artificial viscosity between the particles
-        // and their wall images (numerical, O(h)), and what is left: the pressure force.
-        if let Some(v) = ss.metrics.get("wall.wall.steady_pressure_viscous") {
-            rows.push(Row {
-                case: "V5",
-                quantity: "steady state: of which artificial viscosity of the wall pairs".into(),
-                unit: "MPa",
-                computed: v / 1e6,
-                reference: None,
-                check: Check::Info,
-                seed: None,
-            });
-            rows.push(Row {
-                case: "V5",
-                quantity: "steady state: centre cell less that viscous part".into(),
-                unit: "MPa",
-                computed: (steady - v) / 1e6,
-                reference: Some(wilbeck),
-                check: Check::Info,
-                seed: Some(5.1),
-            });
-        }
-        // The centre node as seed 003 reads its plate (8 mm elements, the node force over
-        // 64 mm^2; README), which is how the seed's 5.1 MPa was read.
-        if let Some(v) = ss.metrics.get("wall.wall.steady_pressure_node") {
-            rows.push(Row {
-                case: "V5",
-                quantity: "steady state: centre node (seed 003's plate reading)".into(),
-                unit: "MPa",
-                computed: v / 1e6,
-                reference: Some(wilbeck),
-                check: Check::Info,
-                seed: Some(5.1),
-            });
-        }
+        v5_steady(dir, rows)?;
     } else {
         eprintln!(
-            "V5: the steady-state case (80 000 particles, about 7 minutes on 2 cores) runs with --full"
+            "V5: the steady-state cases (80 000 particles at 100, 150 and 200 m/s, about 16 minutes on 2 cores) run with --full"
         );
     }
     for v in [75.0, 150.0, 200.0, 250.0] {
@@ -802,6 +748,171 @@ fn v5(full: bool, dir: &Path, rows: &mut Vec<Row>) -> Result<()> {
             seed: None,
         });
     }
+    Ok(())
+}
+
+/// The `bird_steady_state` example at `v` m/s, ending at 0.7 T (T = l/v, l = 100 mm).
+fn steady_state_at(v: f64) -> Result<String> {
+    const SPEED: &str = "velocity = [0.0, 0.0, -100.0]";
+    const END: &str = "end = 1.2e-3 ";
+    const LENGTH: f64 = 0.1;
+    let base = example("bird_steady_state")?;
+    if !base.contains(SPEED) || !base.contains(END) {
+        return Err(anyhow!(
+            "V5 steady state: the bird_steady_state example no longer holds `{SPEED}` and `{END}`"
+        ));
+    }
+    Ok(base
+        .replace(END, &format!("end = {:e} ", 0.7 * LENGTH / v))
+        .replace(SPEED, &format!("velocity = [0.0, 0.0, {:.1}]", -v)))
+}
+
+/// V5's steady state (seed 003 section 5.5, Fig. 18): the `bird_steady_state` example
+/// (d 50 mm, l 100 mm at 0.8 mm, 8 mm gauge cells) at 100, 150 and 200 m/s, each run to 0.7 T
+/// (T = l/v) so that it covers the averaging window [T/3, 2T/3]. The centre cell at 100 m/s
+/// is judged against Wilbeck's rho0 v^2 / 2 (5%); the other speeds and readings are shown.
+/// `plots/steady_radial.png` holds the three radial distributions with the two analytic
+/// curves at each speed (seed Fig. 18b).
+fn v5_steady(dir: &Path, rows: &mut Vec<Row>) -> Result<()> {
+    // The example's gelatine density, kg/m^3.
+    const RHO0: f64 = 1040.0;
+    let mut runs = Vec::new();
+    for v in [100.0f64, 150.0, 200.0] {
+        let d = dir.join(format!("steady_{v:.0}"));
+        let ss = run_case(&steady_state_at(v)?, &d)?;
+        crate::plots::plot_run(&d, &[])?;
+        let metric = |k: &str| {
+            ss.metrics
+                .get(&format!("wall.wall.{k}"))
+                .copied()
+                .ok_or_else(|| anyhow!("V5 steady state {v} m/s: no wall.wall.{k} in the summary"))
+        };
+        let steady = metric("steady_pressure")?;
+        // Wilbeck's steady pressure, MPa.
+        let wilbeck = 0.5 * RHO0 * v * v / 1e6;
+        rows.push(Row {
+            case: "V5",
+            quantity: format!("steady state {v} m/s: centre cell (8 mm) over [T/3, 2T/3]"),
+            unit: "MPa",
+            computed: steady / 1e6,
+            reference: Some(wilbeck),
+            check: if v == 100.0 {
+                Check::Relative(0.05)
+            } else {
+                Check::Info
+            },
+            seed: (v == 100.0).then_some(5.1),
+        });
+        if v == 100.0 {
+            // The part of that reading that is the artificial viscosity between the
+            // particles and their wall images (numerical, O(h)), and what is left: the
+            // pressure force.
+            let visc = metric("steady_pressure_viscous")?;
+            rows.push(Row {
+                case: "V5",
+                quantity: "steady state: of which artificial viscosity of the wall pairs".into(),
+                unit: "MPa",
+                computed: visc / 1e6,
+                reference: None,
+                check: Check::Info,
+                seed: None,
+            });
+            rows.push(Row {
+                case: "V5",
+                quantity: "steady state: centre cell less that viscous part".into(),
+                unit: "MPa",
+                computed: (steady - visc) / 1e6,
+                reference: Some(wilbeck),
+                check: Check::Info,
+                seed: Some(5.1),
+            });
+        }
+        // The centre node as seed 003 reads its plate (8 mm elements, the node force over
+        // 64 mm^2; README), which is how the seed's 5.1 MPa was read.
+        rows.push(Row {
+            case: "V5",
+            quantity: format!("steady state {v} m/s: centre node (seed 003's plate reading)"),
+            unit: "MPa",
+            computed: metric("steady_pressure_node")? / 1e6,
+            reference: Some(wilbeck),
+            check: Check::Info,
+            seed: (v == 100.0).then_some(5.1),
+        });
+        runs.push((v, d));
+    }
+    steady_radial_plot(
+        &dir.join("plots/steady_radial.png"),
+        &runs
+            .iter()
+            .map(|(v, d)| (*v, d.as_path()))
+            .collect::<Vec<_>>(),
+    )
+}
+
+/// Seed 003 Fig. 18b from steady-state runs at the speeds given (m/s, run directory): each
+/// run's gauge cells along one radius (the plate's u axis, `walls/wall_radial.csv`, the
+/// mean over [T/3, 2T/3]) with the two analytic curves at its speed (p_s = rho0 v^2 / 2 and
+/// the run's projectile radius a), in one PNG at `path`.
+pub fn steady_radial_plot(path: &Path, runs: &[(f64, &Path)]) -> Result<()> {
+    use hugoniot::analytic::wilbeck::{
+        radial_steady_pressure_cubic, radial_steady_pressure_gaussian,
+    };
+    let mut series = Vec::new();
+    let mut analytic = Vec::new();
+    for &(v, d) in runs {
+        let summary = d.join("summary.json");
+        let text =
+            std::fs::read_to_string(&summary).with_context(|| summary.display().to_string())?;
+        let json: serde_json::Value = serde_json::from_str(&text)
+            .with_context(|| format!("{}: not JSON", summary.display()))?;
+        let metric = |k: &str| {
+            json["metrics"][format!("wall.wall.{k}")]
+                .as_f64()
+                .ok_or_else(|| anyhow!("{}: no metric wall.wall.{k}", summary.display()))
+        };
+        let a = metric("projectile_radius")?;
+        let ps = metric("steady_pressure_wilbeck")?;
+        let c = csv_columns(
+            &d.join("walls/wall_radial.csv"),
+            &["cell_u_m", "cell_w_m", "steady_pressure_Pa"],
+        )?;
+        let mut line: Vec<(f64, f64)> = (0..c[0].len())
+            .filter(|&k| c[1][k] == 0.0 && c[0][k] >= 0.0)
+            .map(|k| (c[0][k] * 1e3, c[2][k] / 1e6))
+            .collect();
+        line.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let r_max = line.last().map_or(4.0 * a, |p| p.0 * 1e-3);
+        let grid: Vec<f64> = (0..=200).map(|k| r_max * k as f64 / 200.0).collect();
+        let mm = grid.iter().map(|r| r * 1e3).collect::<Vec<_>>();
+        analytic.push(crate::plots::Series::new(
+            format!("{v} m/s: p_s exp(-0.5 (r/a)^2)"),
+            mm.clone(),
+            grid.iter()
+                .map(|&r| radial_steady_pressure_gaussian(ps, r, a) / 1e6)
+                .collect(),
+        ));
+        analytic.push(crate::plots::Series::new(
+            format!("{v} m/s: p_s (1 - 3 x^2 + x^3), x = r/(2.58 a)"),
+            mm,
+            grid.iter()
+                .map(|&r| radial_steady_pressure_cubic(ps, r, a) / 1e6)
+                .collect(),
+        ));
+        series.push(crate::plots::Series::new(
+            format!("Hugoniot {v} m/s, 8 mm cells along a radius"),
+            line.iter().map(|p| p.0).collect(),
+            line.iter().map(|p| p.1).collect(),
+        ));
+    }
+    series.extend(analytic);
+    crate::plots::line_chart(
+        path,
+        "V5: steady pressure along the radius, mean over [T/3, 2T/3] (seed 003 Fig. 18b)",
+        "radial position [mm]",
+        "steady pressure [MPa]",
+        &series,
+        &[],
+    )?;
     Ok(())
 }
 
@@ -903,4 +1014,28 @@ pub fn plots_section(out: &Path, rows: &[Row]) -> String {
         s += "### V2 against V3\n\n![largest compression and tension, V2 and V3](v2_v3_extremes.png)\n";
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The steady-state cases of `validate --full` are the shipped example at the speed
+    /// asked, run to 0.7 T: a change to the example that broke the substitution fails here,
+    /// not after an hour of --full.
+    #[test]
+    fn the_steady_state_cases_take_their_speed_and_end() {
+        for v in [100.0, 150.0, 200.0] {
+            let loaded = hugoniot::scenario::parse(&steady_state_at(v).unwrap(), None).unwrap();
+            let sc = &loaded.scenario;
+            assert_eq!(sc.bodies.len(), 1);
+            assert_eq!(sc.bodies[0].velocity, vec![0.0, 0.0, -v]);
+            let t = 0.1 / v;
+            assert!(
+                (sc.time.end / (0.7 * t) - 1.0).abs() < 1e-12,
+                "{}",
+                sc.time.end
+            );
+        }
+    }
 }
