@@ -4,6 +4,8 @@ particle-steps/s = moving particles x steps / loop wall seconds, each code's own
 hugoniot's summary.json `wall_seconds` (the time loop), PySPH's "Run took" (Application.solve:
 the integration loop, after code generation and compilation in setup), LAMMPS' "Loop time".
 pair interactions/s = particle-steps/s x mean neighbours.
+With --repeat N, every run was made N times (repetition k > 1 with the suffix _rk): each row is
+the fastest of them, with all N wall times in `repeat_wall_seconds`.
 """
 import argparse
 import json
@@ -14,8 +16,25 @@ import sys
 import numpy
 
 
-def ours(work, case, n):
-    path = os.path.join(work, f"ours_{case}_{n}", "summary.json")
+def suffix(k):
+    return "" if k == 1 else f"_r{k}"
+
+
+def fastest(read, repeat):
+    """The fastest of read(suffix) over the repetitions that gave a result, carrying every
+    repetition's wall seconds; None when none did."""
+    got = [r for r in (read(suffix(k)) for k in range(1, repeat + 1)) if r is not None]
+    if not got:
+        return None
+    best = dict(min(got, key=lambda r: r["wall_seconds"]))
+    best["repeat_wall_seconds"] = [r["wall_seconds"] for r in got]
+    return best
+
+
+def ours(work, case, n, sfx=""):
+    path = os.path.join(work, f"ours_{case}_{n}{sfx}", "summary.json")
+    if not os.path.exists(path):
+        return None
     with open(path) as f:
         s = json.load(f)
     return {
@@ -44,8 +63,8 @@ def pysph_neighbours(work):
     return float((d2 < support * support).sum(1).mean())
 
 
-def pysph(work, n, steps, nb):
-    path = os.path.join(work, "pysph", f"pysph_{n}.log")
+def pysph(work, n, steps, nb, sfx=""):
+    path = os.path.join(work, "pysph", f"pysph_{n}{sfx}.log")
     if not os.path.exists(path):
         return None
     text = open(path).read()
@@ -70,8 +89,8 @@ def pysph(work, n, steps, nb):
     }
 
 
-def lammps(work, n):
-    path = os.path.join(work, "lammps", f"log_{n}.lammps")
+def lammps(work, n, sfx=""):
+    path = os.path.join(work, "lammps", f"log_{n}{sfx}.lammps")
     if not os.path.exists(path):
         return None
     text = open(path).read()
@@ -121,6 +140,7 @@ def main():
     ap.add_argument("--steps-2d", type=int, required=True)
     ap.add_argument("--dt-2d", type=float, required=True)
     ap.add_argument("--bench-json")
+    ap.add_argument("--repeat", type=int, default=1)
     a = ap.parse_args()
     cores = [int(c) for c in a.cores.split()]
     status = open(os.path.join(a.work, "status.txt")).read().splitlines()
@@ -128,11 +148,13 @@ def main():
     nb2d = pysph_neighbours(a.work)
     rows = []
     ratios = []
-    for case, peer_of in (("taylor_bar_2d", lambda n: pysph(a.work, n, a.steps_2d, nb2d)),
-                          ("taylor_bar_3d", lambda n: lammps(a.work, n))):
+    for case, peer_of in (("taylor_bar_2d", lambda n, x: pysph(a.work, n, a.steps_2d, nb2d, x)),
+                          ("taylor_bar_3d", lambda n, x: lammps(a.work, n, x))):
         for n in cores:
-            o = ours(a.work, case[-2:], n)
-            p = peer_of(n)
+            o = fastest(lambda x: ours(a.work, case[-2:], n, x), a.repeat)
+            if o is None:
+                sys.exit(f"report.py: no summary.json of our {case} on {n} core(s) in {a.work}")
+            p = fastest(lambda x: peer_of(n, x), a.repeat)
             o.update(case=case, cores=n)
             rows.append(o)
             r = {"case": case, "cores": n}
@@ -161,7 +183,9 @@ def main():
         nb = x["mean_neighbours"]
         print(f"{x['case']:<14} {x['code']:<26} {x['cores']:>5} {x['particles']:>9} {x['steps']:>6} "
               f"{x['wall_seconds']:>8.2f} {x['particle_steps_per_second']:>16.3e} "
-              f"{(f'{pis:.3e}' if pis else '-'):>10} {(f'{nb:.1f}' if nb else '-'):>10}")
+              f"{(f'{pis:.3e}' if pis else '-'):>10} {(f'{nb:.1f}' if nb else '-'):>10}"
+              + (f"  fastest of {len(x['repeat_wall_seconds'])} ({min(x['repeat_wall_seconds']):.2f}-"
+                 f"{max(x['repeat_wall_seconds']):.2f} s)" if len(x["repeat_wall_seconds"]) > 1 else ""))
     print()
     print(f"{'case':<14} {'cores':>5} {'peer':<26} {'ours/peer particle-steps/s':>27} {'ours/peer pairs/s':>18}")
     for r in ratios:
@@ -186,6 +210,7 @@ def main():
         "cpu_count": os.cpu_count(),
         "cpu": cpu_model(),
         "load_average": os.getloadavg(),
+        "repeat": a.repeat,
         "runs": rows,
         "ratios": ratios,
         "not_measured": status,

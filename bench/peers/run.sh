@@ -4,7 +4,7 @@
 # in the same invocation as `hugoniot bench`. See README.md here.
 #
 #   bench/peers/run.sh [--quick] [--out FILE] [--venv DIR] [--steps-2d N] [--steps-3d N]
-#                      [--cores "1 2"] [--no-bench]
+#                      [--cores "1 2"] [--no-bench] [--repeat N]
 #
 #   --quick       run `hugoniot bench --case plate-2d` instead of all three bench cases
 #   --no-bench    skip `hugoniot bench` altogether
@@ -13,6 +13,8 @@
 #   --steps-2d N  steps of 1e-9 s in the 2D bar, both codes (default 10000: 10 us)
 #   --steps-3d N  steps of 1e-8 s in the 3D bar, both codes (default 500: 5 us)
 #   --cores LIST  core counts (default "1 2")
+#   --repeat N    run every timed run N times, ours and the peers' alike, interleaved, and
+#                 report the fastest of each (default 1); `hugoniot bench --repeat N` too
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -24,6 +26,7 @@ bench=1
 steps2d=10000
 steps3d=500
 cores="1 2"
+repeat=1
 while [[ $# -gt 0 ]]; do
     case "$1" in
         --quick) quick=1 ;;
@@ -33,11 +36,15 @@ while [[ $# -gt 0 ]]; do
         --steps-2d) steps2d="$2"; shift ;;
         --steps-3d) steps3d="$2"; shift ;;
         --cores) cores="$2"; shift ;;
-        -h|--help) sed -n 2,17p "$0"; exit 0 ;;
+        --repeat) repeat="$2"; shift ;;
+        -h|--help) sed -n 2,19p "$0"; exit 0 ;;
         *) echo "run.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
     esac
     shift
 done
+[[ "$repeat" =~ ^[1-9][0-9]*$ ]] || { echo "run.sh: --repeat takes a whole number of at least 1, got '$repeat'" >&2; exit 2; }
+# The runs of repetition k > 1 carry the suffix _rk (report.py reads them all).
+suffix() { if [[ $1 -eq 1 ]]; then echo ""; else echo "_r$1"; fi; }
 
 step=""
 trap 'rc=$?; if [[ $rc -ne 0 ]]; then echo "run.sh: FAILED during: ${step:-setup} (exit $rc); see the log named above, if any" >&2; fi' EXIT
@@ -87,22 +94,23 @@ if [[ $bench -eq 1 ]]; then
     if [[ $quick -eq 1 ]]; then
         step="hugoniot bench --case plate-2d"
         say "$step"
-        "$hug" bench --case plate-2d --json "$bench_json" | tee "$work/bench.txt"
+        "$hug" bench --case plate-2d --repeat "$repeat" --json "$bench_json" | tee "$work/bench.txt"
     else
         step="hugoniot bench (all three cases; impact-3d takes several minutes)"
         say "$step"
-        "$hug" bench --json "$bench_json" | tee "$work/bench.txt"
+        "$hug" bench --repeat "$repeat" --json "$bench_json" | tee "$work/bench.txt"
     fi
 fi
 
-# Our matched bar: run_ours 2d|3d END_TIME, on each core count.
+# Our matched bar: run_ours 2d|3d END_TIME REPETITION, on each core count.
 run_ours() {
-    local dim=$1 tf=$2
+    local dim=$1 tf=$2 sfx
+    sfx="$(suffix "$3")"
     sed "s/^end = .*/end = $tf/; s/^output_every = .*/output_every = $tf/" "$here/taylor_bar_$dim.toml" > "$work/taylor_bar_$dim.toml"
     for n in $cores; do
-        step="hugoniot run taylor_bar_$dim.toml --threads $n"
+        step="hugoniot run taylor_bar_$dim.toml --threads $n (run $3 of $repeat)"
         say "$step"
-        "$hug" run "$work/taylor_bar_$dim.toml" --output "$work/ours_${dim}_$n" --quiet --threads "$n" --force
+        "$hug" run "$work/taylor_bar_$dim.toml" --output "$work/ours_${dim}_$n$sfx" --quiet --threads "$n" --force
     done
 }
 
@@ -121,41 +129,48 @@ say "$step"
 "$py" taylor_bar_s18.py --tf 1e-8 --timestep $dt2d --disable-output -d warm_serial > warm_serial.log 2>&1
 OMP_NUM_THREADS=2 "$py" taylor_bar_s18.py --openmp --tf 1e-8 --timestep $dt2d --disable-output -d warm_omp > warm_omp.log 2>&1 \
     || echo "pysph 2: the OpenMP warm-up failed (warm_omp.log)" >> "$status"
-for n in $cores; do
-    step="PySPH taylor_bar, $n core(s), $steps2d steps"
-    say "$step"
-    if [[ $n -eq 1 ]]; then
-        "$py" taylor_bar_s18.py --tf "$tf2d" --timestep $dt2d --disable-output -d run_1 > pysph_1.log 2>&1
-    else
-        # PySPH parallelises its generated loops with OpenMP (--openmp).
-        OMP_NUM_THREADS=$n "$py" taylor_bar_s18.py --openmp --tf "$tf2d" --timestep $dt2d --disable-output -d run_$n > pysph_$n.log 2>&1 \
-            || echo "pysph $n: the run failed (see $work/pysph/pysph_$n.log)" >> "$status"
-    fi
+for k in $(seq 1 "$repeat"); do
+    sfx="$(suffix "$k")"
+    cd "$work/pysph"
+    for n in $cores; do
+        step="PySPH taylor_bar, $n core(s), $steps2d steps (run $k of $repeat)"
+        say "$step"
+        if [[ $n -eq 1 ]]; then
+            "$py" taylor_bar_s18.py --tf "$tf2d" --timestep $dt2d --disable-output -d "run_1$sfx" > "pysph_1$sfx.log" 2>&1
+        else
+            # PySPH parallelises its generated loops with OpenMP (--openmp).
+            OMP_NUM_THREADS=$n "$py" taylor_bar_s18.py --openmp --tf "$tf2d" --timestep $dt2d --disable-output -d "run_$n$sfx" > "pysph_$n$sfx.log" 2>&1 \
+                || echo "pysph $n: the run failed (see $work/pysph/pysph_$n$sfx.log)" >> "$status"
+        fi
+    done
+    cd "$root"
+    run_ours 2d "$tf2d" "$k"
 done
-cd "$root"
-run_ours 2d "$tf2d"
 
 # --- (b) 3D: LAMMPS smd/tlsph vs bench/peers/taylor_bar_3d.toml -------------------------------
 dt3d=1e-8
 tf3d="$("$py" -c "print(repr($steps3d * $dt3d))")"
 mkdir -p "$work/lammps"
-cd "$work/lammps"
-for n in $cores; do
-    step="LAMMPS smd/tlsph Taylor bar, $n core(s), $steps3d steps"
-    say "$step"
-    if [[ $n -eq 1 ]]; then
-        "$lmp" -in "$here/taylor_bar_3d.lmp" -var nsteps "$steps3d" -var dt $dt3d -log log_1.lammps -screen none
-    else
-        # No /omp variants of the smd styles: more cores means MPI ranks.
-        "$mpirun" -np "$n" "$lmp" -in "$here/taylor_bar_3d.lmp" -var nsteps "$steps3d" -var dt $dt3d -log log_$n.lammps -screen none \
-            || echo "lammps $n: mpirun -np $n failed (see $work/lammps/log_$n.lammps)" >> "$status"
-    fi
+for k in $(seq 1 "$repeat"); do
+    sfx="$(suffix "$k")"
+    cd "$work/lammps"
+    for n in $cores; do
+        step="LAMMPS smd/tlsph Taylor bar, $n core(s), $steps3d steps (run $k of $repeat)"
+        say "$step"
+        if [[ $n -eq 1 ]]; then
+            "$lmp" -in "$here/taylor_bar_3d.lmp" -var nsteps "$steps3d" -var dt $dt3d -log "log_1$sfx.lammps" -screen none
+        else
+            # No /omp variants of the smd styles: more cores means MPI ranks.
+            "$mpirun" -np "$n" "$lmp" -in "$here/taylor_bar_3d.lmp" -var nsteps "$steps3d" -var dt $dt3d -log "log_$n$sfx.lammps" -screen none \
+                || echo "lammps $n: mpirun -np $n failed (see $work/lammps/log_$n$sfx.lammps)" >> "$status"
+        fi
+    done
+    cd "$root"
+    run_ours 3d "$tf3d" "$k"
 done
-cd "$root"
-run_ours 3d "$tf3d"
 
 # --- the table ------------------------------------------------------------------------------
 step="report"
-"$py" "$here/report.py" --work "$work" --out "$out" --cores "$cores" \
+"$py" "$here/report.py" --work "$work" --out "$out" --cores "$cores" --repeat "$repeat" \
     --steps-2d "$steps2d" --dt-2d $dt2d --bench-json "$bench_json"
 step=""

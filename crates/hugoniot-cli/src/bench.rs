@@ -54,6 +54,9 @@ pub struct Measurement {
     /// the peak of the whole process so far.
     pub peak_rss_reset: bool,
     pub stage_seconds: StageTimes,
+    /// The wall seconds of every repetition, in the order they ran (`--repeat`); the
+    /// figures above are those of the fastest.
+    pub repeat_wall_seconds: Vec<f64>,
 }
 
 impl Measurement {
@@ -92,6 +95,8 @@ impl Measurement {
             "memory_per_particle_bytes": self.bytes_per_particle(),
             "stage_seconds": self.stage_seconds.to_json(),
             "stage_share": self.stage_seconds.shares_json(),
+            "repeats": self.repeat_wall_seconds.len(),
+            "repeat_wall_seconds": self.repeat_wall_seconds,
         })
     }
 }
@@ -304,7 +309,21 @@ pub fn measure(case: &str, threads: usize, steps: Option<u64>) -> Result<Measure
         peak_rss_bytes: peak_rss_bytes(),
         peak_rss_reset: reset,
         stage_seconds: raw.stages,
+        repeat_wall_seconds: vec![raw.wall],
     })
+}
+
+/// The fastest of the repetitions of one case on one thread count, carrying every
+/// repetition's wall seconds. A shared machine can only slow a run down, so the fastest is
+/// the figure closest to what the code does; the spread says how noisy the machine was.
+pub fn fastest(runs: Vec<Measurement>) -> Measurement {
+    let walls: Vec<f64> = runs.iter().map(|m| m.wall_seconds).collect();
+    let mut best = runs
+        .into_iter()
+        .min_by(|a, b| a.wall_seconds.total_cmp(&b.wall_seconds))
+        .expect("at least one run");
+    best.repeat_wall_seconds = walls;
+    best
 }
 
 /// The table header `row` lines up with.
@@ -355,6 +374,16 @@ pub fn row(m: &Measurement, base: Option<&Measurement>) -> String {
         s += &format!(
             " x{x:.2} ({:.0}% efficiency)",
             100.0 * x / m.threads as f64 * b.threads as f64
+        );
+    }
+    let walls = &m.repeat_wall_seconds;
+    if walls.len() > 1 {
+        let hi = walls.iter().cloned().fold(f64::MIN, f64::max);
+        s += &format!(
+            " fastest of {} (wall {:.2}-{:.2} s)",
+            walls.len(),
+            m.wall_seconds,
+            hi
         );
     }
     s.truncate(s.trim_end().len());

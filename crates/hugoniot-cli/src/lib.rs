@@ -83,6 +83,12 @@ enum Command {
         /// Also write the figures as JSON to this file.
         #[arg(long)]
         json: Option<PathBuf>,
+        /// Run every case (on each thread count) this many times and report the fastest
+        /// run, with the spread of all: on a shared or virtual machine a single run can be
+        /// slowed by the neighbours, never sped up. The repetitions alternate the thread
+        /// counts, so each sees the machine at about the same time.
+        #[arg(long, default_value_t = 1)]
+        repeat: usize,
         /// Run this many steps of every case instead of its own length (for tests).
         #[arg(long, hide = true)]
         steps: Option<u64>,
@@ -156,8 +162,9 @@ pub fn run(args: Vec<OsString>) -> i32 {
             threads,
             case,
             json,
+            repeat,
             steps,
-        } => cmd_bench(threads, case.as_deref(), json.as_deref(), steps),
+        } => cmd_bench(threads, case.as_deref(), json.as_deref(), repeat, steps),
         Command::Materials => {
             print!(
                 "{}",
@@ -232,6 +239,7 @@ fn cmd_bench(
     threads: Option<usize>,
     case: Option<&str>,
     json: Option<&std::path::Path>,
+    repeat: usize,
     steps: Option<u64>,
 ) -> i32 {
     let cases: Vec<&str> = match case {
@@ -252,6 +260,10 @@ fn cmd_bench(
         eprintln!("error: --steps must be at least 1");
         return 2;
     }
+    if repeat == 0 {
+        eprintln!("error: --repeat must be at least 1");
+        return 2;
+    }
     let all = rayon::ThreadPoolBuilder::new()
         .build()
         .map(|p| p.current_num_threads())
@@ -265,19 +277,31 @@ fn cmd_bench(
     print!("{}", bench::header());
     let mut runs = Vec::new();
     for c in cases {
-        let mut base: Option<bench::Measurement> = None;
-        for &t in &counts {
-            eprintln!(
-                "bench: {c} on {t} thread{} ...",
-                if t == 1 { "" } else { "s" }
-            );
-            let m = match bench::measure(c, t, steps) {
-                Ok(m) => m,
-                Err(e) => {
-                    eprintln!("error: bench {c}: {e}");
-                    return e.exit_code();
+        // every[k]: the runs on counts[k], one per repetition.
+        let mut every: Vec<Vec<bench::Measurement>> = vec![Vec::new(); counts.len()];
+        for rep in 0..repeat {
+            for (k, &t) in counts.iter().enumerate() {
+                eprintln!(
+                    "bench: {c} on {t} thread{}{} ...",
+                    if t == 1 { "" } else { "s" },
+                    if repeat > 1 {
+                        format!(", run {} of {repeat}", rep + 1)
+                    } else {
+                        String::new()
+                    }
+                );
+                match bench::measure(c, t, steps) {
+                    Ok(m) => every[k].push(m),
+                    Err(e) => {
+                        eprintln!("error: bench {c}: {e}");
+                        return e.exit_code();
+                    }
                 }
-            };
+            }
+        }
+        let mut base: Option<bench::Measurement> = None;
+        for (runs_t, &t) in every.into_iter().zip(&counts) {
+            let m = bench::fastest(runs_t);
             print!("{}", bench::row(&m, base.as_ref()));
             if base.is_none() && t == 1 {
                 base = Some(m.clone());

@@ -1399,6 +1399,56 @@ fn bench_unknown_case_is_refused_with_the_list() {
     assert!(text(&o.stderr).contains("--threads"), "{}", describe(&o));
     let o = hugoniot(&["bench", "--threads", "many"], dir.path());
     assert_eq!(o.status.code(), Some(1), "{}", describe(&o));
+    let o = hugoniot(&["bench", "--repeat", "0"], dir.path());
+    assert_eq!(o.status.code(), Some(2), "{}", describe(&o));
+    assert!(text(&o.stderr).contains("--repeat"), "{}", describe(&o));
+}
+
+/// `bench --repeat 3`: every repetition's wall time is kept, and the figures reported are
+/// those of the fastest of them.
+#[test]
+fn bench_repeat_reports_the_fastest_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = hugoniot(
+        &[
+            "bench",
+            "--case",
+            "plate-1d",
+            "--threads",
+            "1",
+            "--steps",
+            "2",
+            "--repeat",
+            "3",
+            "--json",
+            "bench.json",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", describe(&o));
+    let doc: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("bench.json")).unwrap()).unwrap();
+    let runs = doc["runs"].as_array().expect("runs array");
+    assert_eq!(runs.len(), 1, "one row per case and thread count: {doc}");
+    let r = &runs[0];
+    assert_eq!(r["repeats"].as_u64(), Some(3), "{r}");
+    let walls: Vec<f64> = r["repeat_wall_seconds"]
+        .as_array()
+        .expect("repeat_wall_seconds")
+        .iter()
+        .map(|w| w.as_f64().unwrap())
+        .collect();
+    assert_eq!(walls.len(), 3, "{r}");
+    let best = walls.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert_eq!(r["wall_seconds"].as_f64(), Some(best), "{r}");
+    let pss = r["particle_steps_per_second"].as_f64().unwrap();
+    assert!((pss * best / (4400.0 * 2.0) - 1.0).abs() < 1e-9, "{r}");
+    let row = text(&o.stdout)
+        .lines()
+        .find(|l| l.starts_with("plate-1d"))
+        .map(str::to_string)
+        .unwrap_or_default();
+    assert!(row.contains("fastest of 3"), "{}", describe(&o));
 }
 
 /// The impact-3d scenario ships as an example (and so parses: `example` prints it as is).
