@@ -905,6 +905,9 @@ pub fn steady_radial_plot(path: &Path, runs: &[(f64, &Path)]) -> Result<()> {
         ));
     }
     series.extend(analytic);
+    if let Some(parent) = path.parent() {
+        std::fs::create_dir_all(parent).with_context(|| parent.display().to_string())?;
+    }
     crate::plots::line_chart(
         path,
         "V5: steady pressure along the radius, mean over [T/3, 2T/3] (seed 003 Fig. 18b)",
@@ -1019,6 +1022,43 @@ pub fn plots_section(out: &Path, rows: &[Row]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Seed Fig. 18b from run directories: a PNG in a folder that does not exist yet, and a
+    /// clear error naming the file when a run lacks its radial table.
+    #[test]
+    fn the_radial_plot_draws_from_run_directories() {
+        let tmp = tempfile::tempdir().unwrap();
+        let mut runs = Vec::new();
+        for v in [100.0f64, 150.0] {
+            let d = tmp.path().join(format!("steady_{v}"));
+            std::fs::create_dir_all(d.join("walls")).unwrap();
+            let ps = 0.5 * 1040.0 * v * v;
+            let doc = serde_json::json!({"metrics": {
+                "wall.wall.projectile_radius": 0.025,
+                "wall.wall.steady_pressure_wilbeck": ps,
+            }});
+            std::fs::write(d.join("summary.json"), doc.to_string()).unwrap();
+            let mut csv = String::from("radius_m,cell_u_m,cell_w_m,steady_pressure_Pa\n");
+            for k in 0..6 {
+                let u = 0.008 * k as f64;
+                let p = radial_pressure(ps, u);
+                csv += &format!("{u},{u},0.0,{p}\n{u},0.0,{u},{p}\n");
+            }
+            std::fs::write(d.join("walls/wall_radial.csv"), csv).unwrap();
+            runs.push((v, d));
+        }
+        let png = tmp.path().join("plots/steady_radial.png");
+        let list: Vec<(f64, &Path)> = runs.iter().map(|(v, d)| (*v, d.as_path())).collect();
+        steady_radial_plot(&png, &list).unwrap();
+        assert!(std::fs::metadata(&png).unwrap().len() > 1000);
+        std::fs::remove_file(runs[1].1.join("walls/wall_radial.csv")).unwrap();
+        let e = steady_radial_plot(&png, &list).unwrap_err().to_string();
+        assert!(e.contains("wall_radial.csv"), "{e}");
+    }
+
+    fn radial_pressure(ps: f64, r: f64) -> f64 {
+        hugoniot::analytic::wilbeck::radial_steady_pressure_gaussian(ps, r, 0.025)
+    }
 
     /// The steady-state cases of `validate --full` are the shipped example at the speed
     /// asked, run to 0.7 T: a change to the example that broke the substitution fails here,
