@@ -854,9 +854,6 @@ fn v5_steady(dir: &Path, rows: &mut Vec<Row>) -> Result<()> {
 /// mean over [T/3, 2T/3]) with the two analytic curves at its speed (p_s = rho0 v^2 / 2 and
 /// the run's projectile radius a), in one PNG at `path`.
 pub fn steady_radial_plot(path: &Path, runs: &[(f64, &Path)]) -> Result<()> {
-    use hugoniot::analytic::wilbeck::{
-        radial_steady_pressure_cubic, radial_steady_pressure_gaussian,
-    };
     let mut series = Vec::new();
     let mut analytic = Vec::new();
     for &(v, d) in runs {
@@ -882,21 +879,11 @@ pub fn steady_radial_plot(path: &Path, runs: &[(f64, &Path)]) -> Result<()> {
             .collect();
         line.sort_by(|a, b| a.0.total_cmp(&b.0));
         let r_max = line.last().map_or(4.0 * a, |p| p.0 * 1e-3);
-        let grid: Vec<f64> = (0..=200).map(|k| r_max * k as f64 / 200.0).collect();
-        let mm = grid.iter().map(|r| r * 1e3).collect::<Vec<_>>();
-        analytic.push(crate::plots::Series::new(
-            format!("{v} m/s: p_s exp(-0.5 (r/a)^2)"),
-            mm.clone(),
-            grid.iter()
-                .map(|&r| radial_steady_pressure_gaussian(ps, r, a) / 1e6)
-                .collect(),
-        ));
-        analytic.push(crate::plots::Series::new(
-            format!("{v} m/s: p_s (1 - 3 x^2 + x^3), x = r/(2.58 a)"),
-            mm,
-            grid.iter()
-                .map(|&r| radial_steady_pressure_cubic(ps, r, a) / 1e6)
-                .collect(),
+        analytic.extend(crate::plots::radial_analytic_series(
+            &format!("{v} m/s: "),
+            ps,
+            a,
+            r_max,
         ));
         series.push(crate::plots::Series::new(
             format!("Hugoniot {v} m/s, 8 mm cells along a radius"),

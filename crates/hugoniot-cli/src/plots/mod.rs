@@ -24,6 +24,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 pub use colormap::ColorMap;
+pub use run::radial_analytic_series;
 
 /// A named line of a chart: points (x[i], y[i]) in the chart's units.
 #[derive(Clone, Debug, Default, PartialEq)]

@@ -569,6 +569,30 @@ pub(super) fn plot_run(
     Ok(out)
 }
 
+/// Seed 003's two radial steady-pressure curves (PHYSICS.md section 12) for the steady
+/// pressure `ps` (Pa) and projectile radius `a` (m), from the centre to `r_max` (m): radius in
+/// mm, pressure in MPa, each label led by `prefix`.
+pub fn radial_analytic_series(prefix: &str, ps: f64, a: f64, r_max: f64) -> [Series; 2] {
+    use hugoniot::analytic::wilbeck::{
+        radial_steady_pressure_cubic, radial_steady_pressure_gaussian,
+    };
+    let grid: Vec<f64> = (0..=200).map(|k| r_max * k as f64 / 200.0).collect();
+    let mm: Vec<f64> = grid.iter().map(|r| r * 1e3).collect();
+    let curve = |f: fn(f64, f64, f64) -> f64| grid.iter().map(|&r| f(ps, r, a) / 1e6).collect();
+    [
+        Series::new(
+            format!("{prefix}p_s exp(-0.5 (r/a)^2), p_s = rho v^2 / 2"),
+            mm.clone(),
+            curve(radial_steady_pressure_gaussian),
+        ),
+        Series::new(
+            format!("{prefix}p_s (1 - 3 x^2 + x^3), x = r/(2.58 a)"),
+            mm,
+            curve(radial_steady_pressure_cubic),
+        ),
+    ]
+}
+
 /// Per wall (`walls/NAME.csv`): `wall_NAME_centre.png` (the centre cell's contact pressure,
 /// raw and low-passed at 1 MHz, with Wilbeck's p_H and the steady pressure of the run's
 /// summary), `wall_NAME_map.png` (every gauge cell at the snapshot of largest total
@@ -694,31 +718,12 @@ fn plot_walls(dir: &Path, plots: &Path) -> Result<Vec<PathBuf>> {
                 let r = radial.column(c_r);
                 let pr = radial.column(c_p);
                 let rmax = r.iter().cloned().fold(0.0, f64::max);
-                let grid: Vec<f64> = (0..=200).map(|k| rmax * k as f64 / 200.0).collect();
-                use hugoniot::analytic::wilbeck::{
-                    radial_steady_pressure_cubic, radial_steady_pressure_gaussian,
-                };
-                let series = vec![
-                    Series::new(
-                        "gauge cells, mean over [T/3, 2T/3]",
-                        r.iter().map(|x| x * 1e3).collect(),
-                        mpa(&pr),
-                    ),
-                    Series::new(
-                        "p_s exp(-0.5 (r/a)^2), p_s = rho v^2 / 2",
-                        grid.iter().map(|x| x * 1e3).collect(),
-                        grid.iter()
-                            .map(|&x| radial_steady_pressure_gaussian(ps, x, a) / 1e6)
-                            .collect(),
-                    ),
-                    Series::new(
-                        "p_s (1 - 3 (r/2.58a)^2 + (r/2.58a)^3)",
-                        grid.iter().map(|x| x * 1e3).collect(),
-                        grid.iter()
-                            .map(|&x| radial_steady_pressure_cubic(ps, x, a) / 1e6)
-                            .collect(),
-                    ),
-                ];
+                let mut series = vec![Series::new(
+                    "gauge cells, mean over [T/3, 2T/3]",
+                    r.iter().map(|x| x * 1e3).collect(),
+                    mpa(&pr),
+                )];
+                series.extend(radial_analytic_series("", ps, a, rmax));
                 let path = plots.join(format!("wall_{name}_radial.png"));
                 line_chart(
                     &path,
