@@ -109,6 +109,7 @@ impl<const D: usize> Simulation<D> {
             strength: sc.materials.iter().any(|m| m.strength != Strength::None),
             artificial_stress: sc.sph.artificial_stress.map(|a| (a.epsilon, a.n)),
             h_factor: sc.sph.h_factor,
+            density_diffusion: sc.sph.density_diffusion,
         };
         let rates = Rates::new(n, &params);
         let mut sim = Simulation {

@@ -460,3 +460,35 @@ fn viscosity_switch_parses_echoes_and_is_checked() {
     let e = err(&text.replace("morris_monaghan", "balsara"));
     assert!(e.to_string().contains("switch"), "{e}");
 }
+
+#[test]
+fn density_diffusion_is_read_echoed_and_checked() {
+    let text = plate_with(
+        "[time]\nend = 8.0e-6\n",
+        "[time]\nend = 8.0e-6\n\n[sph]\ndensity_diffusion = 0.1\n",
+    );
+    let l = scenario::parse(&text, None).unwrap();
+    assert_eq!(l.scenario.sph.density_diffusion, 0.1);
+    // Off unless asked.
+    assert_eq!(
+        scenario::parse(PLATE, None)
+            .unwrap()
+            .scenario
+            .sph
+            .density_diffusion,
+        0.0
+    );
+    // The echo parses back to the same delta.
+    let again = scenario::parse(&scenario::to_toml(&l.scenario), None).unwrap();
+    assert_eq!(again.scenario.sph.density_diffusion, 0.1);
+    // Out of range, and with summation density (which has no density rate to diffuse).
+    let e = err(&text.replace("density_diffusion = 0.1", "density_diffusion = -0.1"));
+    assert!(e.to_string().contains("sph.density_diffusion"), "{e}");
+    assert!(e.to_string().contains("[0, 1]"), "{e}");
+    let e = err(&text.replace(
+        "density_diffusion = 0.1",
+        "density_diffusion = 0.1\ndensity = \"summation\"",
+    ));
+    assert!(e.to_string().contains("sph.density_diffusion"), "{e}");
+    assert!(e.to_string().contains("summation"), "{e}");
+}

@@ -145,3 +145,111 @@ fn the_verlet_skin_changes_only_round_off() {
         }
     }
 }
+
+/// A 2D block of water at rest, 24 x 24 spacings, with density diffusion; and, with `two`,
+/// a second fluid beside it (x > 0).
+fn still_water(two: bool) -> String {
+    let other = if two {
+        r#"
+[materials.heavy]
+density = 2000.0
+eos = { model = "mie_gruneisen", c0 = 2000.0, s = 1.5, gamma0 = 0.0 }
+
+[[bodies]]
+name = "right"
+material = "heavy"
+shape = { box = { min = [0.0, -12.0e-3], max = [12.0e-3, 12.0e-3] } }
+spacing = 1.0e-3
+"#
+    } else {
+        ""
+    };
+    format!(
+        r#"
+title = "density diffusion check"
+dimension = 2
+[time]
+end = 1.0e-6
+[sph]
+h_factor = 1.2
+viscosity = {{ alpha = 0.5, beta = 1.0 }}
+density_diffusion = 0.1
+
+[materials.water]
+
+[[bodies]]
+name = "left"
+material = "water"
+shape = {{ box = {{ min = [{}, -12.0e-3], max = [0.0, 12.0e-3] }} }}
+spacing = 1.0e-3
+{other}"#,
+        if two { -12.0e-3 } else { -24.0e-3 }
+    )
+}
+
+/// The delta-SPH term is delta h c times the SPH (Brookshaw) Laplacian of rho: at rest, on
+/// a density that is quadratic in x and y, every interior particle's d rho/dt is
+/// delta h_i c_i rho0 eps lap(x^2 + y^2) / L^2 = 4 delta h_i c_i rho0 eps / L^2.
+/// On the lattice (h = 1.2 dx) the operator's second moment is 0.9% short of the
+/// continuum's; eps is small enough that the volumes V_j = m_j / rho_j stay uniform to
+/// 0.1%, which would otherwise add its own error (3.5% at eps = 0.01).
+#[test]
+fn density_diffusion_is_delta_h_c_times_the_laplacian_of_rho() {
+    let mut sim = Simulation::<2>::new(&load(&still_water(false))).unwrap();
+    let (eps, l, rho0) = (1.0e-3, 10.0e-3, sim.particles.rho[0]);
+    let centre = [-12.0e-3, 0.0];
+    for i in 0..sim.particles.len() {
+        let x = sim.particles.x[i];
+        let r2 = (x[0] - centre[0]).powi(2) + (x[1] - centre[1]).powi(2);
+        sim.particles.rho[i] = rho0 * (1.0 + eps * r2 / (l * l));
+    }
+    sim.update_eos();
+    sim.evaluate();
+    let mut checked = 0;
+    let mut worst: f64 = 0.0;
+    for i in 0..sim.particles.len() {
+        let x = sim.particles.x[i];
+        // Interior: the support (2.4 mm) within the block.
+        if (x[0] - centre[0]).abs() > 8.0e-3 || (x[1] - centre[1]).abs() > 8.0e-3 {
+            continue;
+        }
+        let p = &sim.particles;
+        let want = 4.0 * 0.1 * p.h[i] * p.sound_speed[i] * rho0 * eps / (l * l);
+        let got = sim.rates.drho[i];
+        worst = worst.max((got / want - 1.0).abs());
+        checked += 1;
+    }
+    assert!(checked > 200, "{checked} interior particles");
+    assert!(
+        worst < 0.015,
+        "d rho/dt off the Laplacian by {:.2}%",
+        worst * 100.0
+    );
+    println!(
+        "density diffusion against delta h c lap rho: worst {:.3}%",
+        worst * 100.0
+    );
+    // Off, the same state at rest has no density rate.
+    let off = still_water(false).replace("density_diffusion = 0.1", "");
+    let mut still = Simulation::<2>::new(&load(&off)).unwrap();
+    still.particles.rho.clone_from(&sim.particles.rho);
+    still.update_eos();
+    still.evaluate();
+    assert!(still.rates.drho.iter().all(|d| *d == 0.0));
+}
+
+/// Nothing diffuses between two materials: two fluids of different density side by side,
+/// each uniform and at rest, keep every density rate at zero (the jump would otherwise
+/// diffuse at the rate of its Laplacian).
+#[test]
+fn density_diffusion_stays_within_a_material() {
+    let mut sim = Simulation::<2>::new(&load(&still_water(true))).unwrap();
+    assert!(sim
+        .particles
+        .material
+        .iter()
+        .any(|m| *m != sim.particles.material[0]));
+    sim.evaluate();
+    let moving = sim.rates.drho.iter().filter(|d| **d != 0.0).count();
+    assert_eq!(moving, 0, "{moving} particles change density at rest");
+}

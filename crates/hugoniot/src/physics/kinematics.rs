@@ -35,6 +35,13 @@ struct Kin<const D: usize> {
 ///   rescales it by its value in the initial state, see `Simulation::evaluate`);
 /// - XSPH: dx_i/dt = v_i + xsph sum_j (m_j / rhobar_ij) (v_j - v_i) W_ij (Monaghan 1989).
 ///
+/// - with `density_diffusion` = delta > 0, the density diffusion of Molteni & Colagrossi
+///   (2009), the delta-SPH term: d rho_i/dt += 2 delta h_i c_i sum_j V_j (rho_i - rho_j)
+///   (dW/dr)_ij / r_ij over the neighbours of i's own material. It is the SPH Laplacian of
+///   rho, so it smooths the high-frequency pressure noise of a weakly compressible fluid
+///   (at a wall, say) without the momentum dissipation of the artificial viscosity; a
+///   mirror image has its particle's density, so nothing diffuses through a wall.
+///
 /// V_j = m_j / rho_j, h_ij = (h_i + h_j)/2, x_ij = x_i - x_j.
 pub fn kinematics<const D: usize>(
     p: &Particles<D>,
@@ -68,7 +75,9 @@ pub fn kinematics<const D: usize>(
     };
     // The cubic spline in 2D and 3D on AVX-512: the pair loop in registers (see
     // `kinematics_avx512`; the same bits). Its gathers take i32 offsets.
-    let cubic_wide = super::isa::cubic_avx512(&k, D) && D * src.bound < i32::MAX as usize;
+    // Density diffusion takes the lane loops (it needs the neighbours' material).
+    let dd = prm.density_diffusion > 0.0;
+    let cubic_wide = !dd && super::isa::cubic_avx512(&k, D) && D * src.bound < i32::MAX as usize;
     let one = |ln: &mut Lanes<D>, i: usize| -> Kin<D> {
         let xi = p.x[i];
         let vi = p.v[i];
@@ -84,11 +93,13 @@ pub fn kinematics<const D: usize>(
         ln.sm = [[[0.0; W]; D]; D];
         ln.ss = [0.0; W];
         ln.sx = [[0.0; W]; D];
+        ln.sd = [0.0; W];
         let own = Own {
             x: xi,
             v: vi,
             h: hi,
             rho: p.rho[i],
+            diffuse: dd.then(|| (p.material[i], p.material.as_slice())),
         };
         if cubic_wide {
             let list = nl.of(i);
@@ -175,9 +186,14 @@ pub fn kinematics<const D: usize>(
         for a in 0..D {
             div += grad_v[a][a];
         }
+        let mut drho = -p.rho[i] * div;
+        if dd {
+            let lap: f64 = ln.sd.iter().sum();
+            drho += 2.0 * prm.density_diffusion * hi * p.sound_speed[i] * lap;
+        }
         Kin {
             correction: l,
-            drho: -p.rho[i] * div,
+            drho,
             rho_sum,
             grad_v,
             xsph_dv,
@@ -213,11 +229,13 @@ pub fn kinematics<const D: usize>(
 }
 
 /// What pass 1 needs of particle i itself.
-pub(super) struct Own<const D: usize> {
+pub(super) struct Own<'a, const D: usize> {
     pub x: [f64; D],
     pub v: [f64; D],
     pub h: f64,
     pub rho: f64,
+    /// With density diffusion: i's material and every particle's.
+    pub diffuse: Option<(u16, &'a [u16])>,
 }
 
 /// The particle arrays pass 1 reads of the neighbours.
@@ -256,6 +274,10 @@ struct Lanes<const D: usize> {
     /// density and XSPH), lane by lane.
     ss: [f64; W],
     sx: [[f64; W]; D],
+    /// Density diffusion: V_j (rho_i - rho_j) f over the pairs of one material (0 for the
+    /// others), and its partial sums.
+    dd: [f64; CHUNK],
+    sd: [f64; W],
 }
 
 /// The partial sums, lane by lane (see `LANES`).
@@ -282,6 +304,8 @@ impl<const D: usize> Lanes<D> {
             sm: [[[0.0; W]; D]; D],
             ss: [0.0; W],
             sx: [[0.0; W]; D],
+            dd: z,
+            sd: [0.0; W],
         })
     }
 }
@@ -350,6 +374,16 @@ fn kernel_lanes<const D: usize, const GC: bool, const WS: bool>(
     for q in 0..len {
         ln.vf[q] = ln.m[q] * ln.inv_rho[q] * ln.f[q];
     }
+    if let Some((mi, mat)) = o.diffuse {
+        for (q, &j) in idx.iter().enumerate() {
+            let same = mat.get(j as usize) == Some(&mi);
+            ln.dd[q] = if same {
+                ln.vf[q] * (o.rho - ln.rho[q])
+            } else {
+                0.0
+            };
+        }
+    }
     if WS {
         // Reuse r for m_j W and f for m_j / rhobar W.
         for q in 0..len {
@@ -362,6 +396,7 @@ fn kernel_lanes<const D: usize, const GC: bool, const WS: bool>(
     let end = len.div_ceil(W) * W;
     for q in len..end {
         ln.vf[q] = 0.0;
+        ln.dd[q] = 0.0;
         ln.r[q] = 0.0;
         ln.f[q] = 0.0;
         for a in 0..D {
@@ -381,6 +416,15 @@ fn kernel_lanes<const D: usize, const GC: bool, const WS: bool>(
             }
         }
         (ln.ss, ln.sx) = (ss, sx);
+    }
+    if o.diffuse.is_some() {
+        let mut sd = ln.sd;
+        for blk in (0..end).step_by(W) {
+            for l in 0..W {
+                sd[l] += ln.dd[blk + l];
+            }
+        }
+        ln.sd = sd;
     }
     let (mut sa, mut sm) = (ln.sa, ln.sm);
     for blk in (0..end).step_by(W) {

@@ -39,6 +39,8 @@ pub struct SphParams {
     pub artificial_stress: Option<(f64, f64)>,
     /// h0 / spacing, to recover the particle spacing dp = h / h_factor.
     pub h_factor: f64,
+    /// delta of the density diffusion (delta-SPH; 0 = off).
+    pub density_diffusion: f64,
 }
 
 /// Rates and per-step scratch, one entry per owned particle.

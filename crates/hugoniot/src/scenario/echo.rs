@@ -71,6 +71,7 @@ pub fn to_toml(s: &Scenario) -> String {
     }
     line(w, "gradient_correction", &p.gradient_correction.to_string());
     line(w, "neighbour_skin", &num(p.neighbour_skin));
+    line(w, "density_diffusion", &num(p.density_diffusion));
 
     for m in &s.materials {
         let _ = writeln!(w, "\n[materials.{}]", key(&m.name));

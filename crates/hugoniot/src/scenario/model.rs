@@ -111,6 +111,8 @@ pub struct SphConfig {
     /// new search every step). Changes the speed; the results only in round-off (the
     /// order of the sums).
     pub neighbour_skin: f64,
+    /// delta of the density diffusion (Molteni & Colagrossi 2009), default 0 = off.
+    pub density_diffusion: f64,
 }
 
 #[derive(Debug, Clone, PartialEq)]

@@ -814,7 +814,9 @@ fn read_time(ctx: &mut Ctx, t: &Tab) -> R<TimeConfig> {
 /// "morris_monaghan"` with `alpha_min` (default 0.05) and `decay` (default 0.2)), `xsph` (in [0, 1], default 0),
 /// `artificial_stress` (false/absent = off; a table { epsilon = 0.3, n = 4 } or true = on),
 /// `gradient_correction` (default false), `neighbour_skin` (the Verlet skin of the neighbour
-/// search, a fraction of the support in [0, 1], default 0.1; 0 searches every step).
+/// search, a fraction of the support in [0, 1], default 0.1; 0 searches every step),
+/// `density_diffusion` (delta of the delta-SPH density diffusion in [0, 1], default 0 = off;
+/// only with `density = "continuity"`).
 fn read_sph(ctx: &mut Ctx, t: &Tab) -> R<SphConfig> {
     t.allow(
         ctx,
@@ -829,6 +831,7 @@ fn read_sph(ctx: &mut Ctx, t: &Tab) -> R<SphConfig> {
             "artificial_stress",
             "gradient_correction",
             "neighbour_skin",
+            "density_diffusion",
         ],
     )?;
     let kernel = match t.choice(
@@ -949,6 +952,21 @@ fn read_sph(ctx: &mut Ctx, t: &Tab) -> R<SphConfig> {
             "the Verlet skin is a fraction of the support in [0, 1] (0: search every step), got {neighbour_skin:?}"
         ),
     )?;
+    let density_diffusion = t.num(ctx, "density_diffusion")?.unwrap_or(0.0);
+    t.check(
+        ctx,
+        "density_diffusion",
+        (0.0..=1.0).contains(&density_diffusion),
+        format!(
+            "delta of the density diffusion must be in [0, 1] (0.1 is usual, 0 is off), got {density_diffusion:?}"
+        ),
+    )?;
+    t.check(
+        ctx,
+        "density_diffusion",
+        density_diffusion == 0.0 || density == DensityMethod::Continuity,
+        "diffuses the density rate of `density = \"continuity\"`; with `density = \"summation\"` leave it out".to_string(),
+    )?;
     Ok(SphConfig {
         kernel,
         h_factor,
@@ -960,6 +978,7 @@ fn read_sph(ctx: &mut Ctx, t: &Tab) -> R<SphConfig> {
         artificial_stress,
         gradient_correction,
         neighbour_skin,
+        density_diffusion,
     })
 }
 
