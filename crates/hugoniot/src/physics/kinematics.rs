@@ -33,8 +33,7 @@ struct Kin<const D: usize> {
 /// - (grad v)_i^ab = -sum_j V_j (v_i - v_j)^a (L_i grad_i W_ij)^b;
 /// - summation density when asked: sum_j m_j W(r_ij, h_ij) + m_i W(0, h_i) (the simulation
 ///   rescales it by its value in the initial state, see `Simulation::evaluate`);
-/// - XSPH: dx_i/dt = v_i + xsph sum_j (m_j / rhobar_ij) (v_j - v_i) W_ij (Monaghan 1989).
-///
+/// - XSPH: dx_i/dt = v_i + xsph sum_j (m_j / rhobar_ij) (v_j - v_i) W_ij (Monaghan 1989);
 /// - with `density_diffusion` = delta > 0, the density diffusion of Molteni & Colagrossi
 ///   (2009), the delta-SPH term: d rho_i/dt += 2 delta h_i c_i sum_j V_j (rho_i - rho_j)
 ///   (dW/dr)_ij / r_ij over the neighbours of i's own material. It is the SPH Laplacian of
