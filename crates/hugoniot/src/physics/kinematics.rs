@@ -58,12 +58,15 @@ pub fn kinematics<const D: usize>(
     // first, so a second loop over the neighbours.)
     // The kernel sums (summation density, XSPH) only when one of them is on.
     let ws = prm.summation_density || prm.xsph != 0.0;
+    // Density diffusion takes the lane loops (it needs the neighbours' material).
+    let dd = prm.density_diffusion > 0.0;
     let src = Src {
         x: &p.x,
         v: &p.v,
         h: &p.h,
         m: &p.mass,
         rho: &p.rho,
+        material: dd.then_some(p.material.as_slice()),
         bound: p
             .x
             .len()
@@ -74,8 +77,6 @@ pub fn kinematics<const D: usize>(
     };
     // The cubic spline in 2D and 3D on AVX-512: the pair loop in registers (see
     // `kinematics_avx512`; the same bits). Its gathers take i32 offsets.
-    // Density diffusion takes the lane loops (it needs the neighbours' material).
-    let dd = prm.density_diffusion > 0.0;
     let cubic_wide = !dd && super::isa::cubic_avx512(&k, D) && D * src.bound < i32::MAX as usize;
     let one = |ln: &mut Lanes<D>, i: usize| -> Kin<D> {
         let xi = p.x[i];
@@ -98,7 +99,7 @@ pub fn kinematics<const D: usize>(
             v: vi,
             h: hi,
             rho: p.rho[i],
-            diffuse: dd.then(|| (p.material[i], p.material.as_slice())),
+            material: p.material[i],
         };
         if cubic_wide {
             let list = nl.of(i);
@@ -228,13 +229,12 @@ pub fn kinematics<const D: usize>(
 }
 
 /// What pass 1 needs of particle i itself.
-pub(super) struct Own<'a, const D: usize> {
+pub(super) struct Own<const D: usize> {
     pub x: [f64; D],
     pub v: [f64; D],
     pub h: f64,
     pub rho: f64,
-    /// With density diffusion: i's material and every particle's.
-    pub diffuse: Option<(u16, &'a [u16])>,
+    pub material: u16,
 }
 
 /// The particle arrays pass 1 reads of the neighbours.
@@ -244,6 +244,8 @@ pub(super) struct Src<'a, const D: usize> {
     pub h: &'a [f64],
     pub m: &'a [f64],
     pub rho: &'a [f64],
+    /// Every particle's material, with density diffusion only (not in `bound`: read checked).
+    pub material: Option<&'a [u16]>,
     /// The shortest of the slices above.
     pub bound: usize,
 }
@@ -373,15 +375,25 @@ fn kernel_lanes<const D: usize, const GC: bool, const WS: bool>(
     for q in 0..len {
         ln.vf[q] = ln.m[q] * ln.inv_rho[q] * ln.f[q];
     }
-    if let Some((mi, mat)) = o.diffuse {
+    // Pad to whole lanes with pairs that add nothing.
+    let end = len.div_ceil(W) * W;
+    if let Some(mat) = src.material {
         for (q, &j) in idx.iter().enumerate() {
-            let same = mat.get(j as usize) == Some(&mi);
+            let same = mat.get(j as usize) == Some(&o.material);
             ln.dd[q] = if same {
                 ln.vf[q] * (o.rho - ln.rho[q])
             } else {
                 0.0
             };
         }
+        ln.dd[len..end].fill(0.0);
+        let mut sd = ln.sd;
+        for blk in (0..end).step_by(W) {
+            for l in 0..W {
+                sd[l] += ln.dd[blk + l];
+            }
+        }
+        ln.sd = sd;
     }
     if WS {
         // Reuse r for m_j W and f for m_j / rhobar W.
@@ -391,11 +403,8 @@ fn kernel_lanes<const D: usize, const GC: bool, const WS: bool>(
             ln.f[q] = ln.m[q] * ln.inv_rho_bar[q] * ln.w[q];
         }
     }
-    // Pad to whole lanes with pairs that add nothing.
-    let end = len.div_ceil(W) * W;
     for q in len..end {
         ln.vf[q] = 0.0;
-        ln.dd[q] = 0.0;
         ln.r[q] = 0.0;
         ln.f[q] = 0.0;
         for a in 0..D {
@@ -415,15 +424,6 @@ fn kernel_lanes<const D: usize, const GC: bool, const WS: bool>(
             }
         }
         (ln.ss, ln.sx) = (ss, sx);
-    }
-    if o.diffuse.is_some() {
-        let mut sd = ln.sd;
-        for blk in (0..end).step_by(W) {
-            for l in 0..W {
-                sd[l] += ln.dd[blk + l];
-            }
-        }
-        ln.sd = sd;
     }
     let (mut sa, mut sm) = (ln.sa, ln.sm);
     for blk in (0..end).step_by(W) {
