@@ -13,6 +13,7 @@ pub mod validate;
 use clap::{Parser, Subcommand};
 use hugoniot::run::{Progress, RunOptions, RunSummary};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::collections::BTreeMap;
 use std::ffi::OsString;
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -618,6 +619,14 @@ fn print_summary(s: &RunSummary) {
         s.min_pressure_time * 1e6
     );
     for (k, v) in &s.metrics {
+        if let Some(name) = k
+            .strip_prefix("wall.")
+            .and_then(|k| k.strip_suffix(".steady_pressure"))
+        {
+            for line in steady_lines(&s.metrics, name, *v) {
+                println!("{line}");
+            }
+        }
         if let Some(name) = k.strip_suffix(".hel") {
             println!(
                 "  HEL {:<26} {:.4} GPa (rho0 C_L v_HEL / 2, from the first plateau)",
@@ -668,5 +677,96 @@ fn print_summary(s: &RunSummary) {
                 end * 1e6
             );
         }
+    }
+}
+
+/// A wall's steady pressure over [T/3, 2T/3] against Wilbeck's, from a run's summary
+/// metrics, and a warning when the centre cell drifts across the window (see
+/// `wall_gauge::window_drift`): the lines `hugoniot run` prints.
+fn steady_lines(metrics: &BTreeMap<String, f64>, name: &str, mean: f64) -> Vec<String> {
+    let get = |m: &str| metrics.get(&format!("wall.{name}.{m}")).copied();
+    let ms = |t: Option<f64>| t.unwrap_or(f64::NAN) * 1e3;
+    let mut line = format!(
+        "  steady {name:<23} {:.4} MPa, the centre cell over [{:.4}, {:.4}] ms",
+        mean / 1e6,
+        ms(get("steady_window_start")),
+        ms(get("steady_window_end"))
+    );
+    if let Some(w) = get("steady_pressure_wilbeck") {
+        line += &format!(
+            " (rho0 v^2/2 = {:.4} MPa: {:+.1}%)",
+            w / 1e6,
+            100.0 * (mean / w - 1.0)
+        );
+    }
+    if let Some(node) = get("steady_pressure_node") {
+        line += &format!("; centre node {:.4} MPa", node / 1e6);
+    }
+    let mut lines = vec![line];
+    if let (Some(d), Some(first), Some(last)) = (
+        get("steady_drift"),
+        get("steady_first_third"),
+        get("steady_last_third"),
+    ) {
+        if d.abs() > hugoniot::diagnostics::wall_gauge::STEADY_DRIFT_WARN {
+            lines.push(format!(
+                "  warning: wall `{name}`: the centre cell is not steady over that window: \
+                 {:.4} MPa over its first third, {:.4} MPa over its last ({:+.0}% of the mean), \
+                 so its mean is not a steady pressure (a longer projectile has a steady phase: \
+                 README, bird strike)",
+                first / 1e6,
+                last / 1e6,
+                100.0 * d
+            ));
+        }
+    }
+    lines
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn bird(drift: f64) -> BTreeMap<String, f64> {
+        [
+            ("steady_pressure", 5.58e6),
+            ("steady_window_start", 1.0e-3 / 3.0),
+            ("steady_window_end", 2.0e-3 / 3.0),
+            ("steady_pressure_wilbeck", 5.2e6),
+            ("steady_pressure_node", 5.35e6),
+            ("steady_first_third", 6.0e6),
+            ("steady_last_third", 6.0e6 + drift * 5.58e6),
+            ("steady_drift", drift),
+        ]
+        .into_iter()
+        .map(|(k, v)| (format!("wall.plate.{k}"), v))
+        .collect()
+    }
+
+    #[test]
+    fn a_drifting_centre_cell_is_reported_as_not_steady() {
+        let lines = steady_lines(&bird(-0.3), "plate", 5.58e6);
+        assert_eq!(lines.len(), 2, "{lines:?}");
+        assert!(
+            lines[0].contains("5.5800 MPa")
+                && lines[0].contains("[0.3333, 0.6667] ms")
+                && lines[0].contains("5.2000 MPa: +7.3%")
+                && lines[0].contains("centre node 5.3500 MPa"),
+            "{}",
+            lines[0]
+        );
+        assert!(
+            lines[1].contains("wall `plate`")
+                && lines[1].contains("not steady")
+                && lines[1].contains("6.0000 MPa over its first third")
+                && lines[1].contains("4.3260 MPa over its last (-30% of the mean)"),
+            "{}",
+            lines[1]
+        );
+        // Within the 10% no warning; a run without the drift metrics gets none either.
+        assert_eq!(steady_lines(&bird(0.05), "plate", 5.58e6).len(), 1);
+        let mut m = bird(-0.3);
+        m.remove("wall.plate.steady_drift");
+        assert_eq!(steady_lines(&m, "plate", 5.58e6).len(), 1);
     }
 }

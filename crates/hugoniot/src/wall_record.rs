@@ -237,8 +237,10 @@ impl WallRecorder {
     /// `.p_h` (Wilbeck, Pa), `.shock_duration` (s the 1 MHz centre pressure stays above
     /// p_H / 2), `.steady_pressure` (Pa, mean over [T/3, 2T/3]) with `.steady_window_start`
     /// and `.steady_window_end`, `.steady_pressure_viscous` (its artificial-viscosity part),
-    /// and `.steady_pressure_node` (the centre node's mean, as seed 003 reads its plate) with
-    /// `.steady_pressure_node_viscous`.
+    /// `.steady_pressure_node` (the centre node's mean, as seed 003 reads its plate) with
+    /// `.steady_pressure_node_viscous`, and how steady the centre cell is over the window:
+    /// `.steady_first_third` and `.steady_last_third` (Pa, the means of its first and last
+    /// thirds) and `.steady_drift` (their difference over the window's mean).
     pub fn finish<const D: usize>(
         &mut self,
         sim: &Simulation<D>,
@@ -309,6 +311,16 @@ impl WallRecorder {
                     }
                     metrics.insert(key("steady_window_start"), a);
                     metrics.insert(key("steady_window_end"), b);
+                    // Whether the centre cell is steady over the window: a mean over a
+                    // signal that still falls (a nose's transient, the tail's release) is
+                    // not a steady pressure.
+                    if let Some(d) = wall_gauge::window_drift(&rec.t, &rec.centre, a, b) {
+                        metrics.insert(key("steady_first_third"), d.first_third);
+                        metrics.insert(key("steady_last_third"), d.last_third);
+                        if let Some(r) = d.relative {
+                            metrics.insert(key("steady_drift"), r);
+                        }
+                    }
                     if rec.window_time > 0.0 {
                         let g = &wall.gauge;
                         let mut rows: Vec<Vec<f64>> = rec

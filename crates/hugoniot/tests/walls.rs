@@ -515,3 +515,108 @@ directory = "unused"
         );
     }
 }
+
+/// The mean of a sampled signal over [a, b] by trapezoids, the window's ends interpolated
+/// (the test's own, to check the summary's).
+fn trapezoid_mean(t: &[f64], y: &[f64], a: f64, b: f64) -> f64 {
+    let at = |x: f64| {
+        let k = t.iter().position(|&v| v >= x).unwrap().max(1);
+        y[k - 1] + (x - t[k - 1]) / (t[k] - t[k - 1]) * (y[k] - y[k - 1])
+    };
+    let mut pts = vec![(a, at(a))];
+    pts.extend(
+        t.iter()
+            .zip(y)
+            .filter(|(&s, _)| s > a && s < b)
+            .map(|(&s, &v)| (s, v)),
+    );
+    pts.push((b, at(b)));
+    let area: f64 = pts
+        .windows(2)
+        .map(|w| 0.5 * (w[0].1 + w[1].1) * (w[1].0 - w[0].0))
+        .sum();
+    area / (b - a)
+}
+
+/// A small hemispherical-ended bird (d 12 mm, l 24 mm, coarse) run past 2T/3: the summary
+/// says how steady its centre cell is over [T/3, 2T/3] (the means of the window's first and
+/// last thirds, and their difference over the window's mean), read from walls/wall.csv.
+#[test]
+fn the_summary_says_how_steady_the_window_is() {
+    let text = r#"
+title = "small bird past its steady window"
+dimension = 3
+[time]
+end = 1.7e-4
+cfl = 0.3
+output_every = 1.7e-4
+[sph]
+kernel = "cubic_spline"
+h_factor = 1.2
+variable_h = true
+viscosity = { alpha = 0.5, beta = 1.0, eta = 0.1 }
+[materials.gelatine]
+failure = { model = "pressure_cutoff", min_pressure = -1.0e6 }
+[[bodies]]
+name = "bird"
+material = "gelatine"
+shape = { capsule = { base = [0.0, 0.0, 0.0], axis = [0.0, 0.0, 1.0], radius = 6.0e-3, length = 24.0e-3 } }
+lattice_origin = [0.0, 0.0, 0.0]
+spacing = 1.0e-3
+velocity = [0.0, 0.0, -100.0]
+[[walls]]
+name = "wall"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+contact = { model = "mirror" }
+gauge_cell = 4.0e-3
+[[symmetry_planes]]
+point = [0.0, 0.0, 0.0]
+normal = [1.0, 0.0, 0.0]
+[[symmetry_planes]]
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 1.0, 0.0]
+[output]
+directory = "unused"
+"#;
+    let dir = tempfile::tempdir().unwrap();
+    let s = run_in(text, dir.path());
+    let m = &s.metrics;
+    let (a, b) = (
+        m["wall.wall.steady_window_start"],
+        m["wall.wall.steady_window_end"],
+    );
+    // T = l / v = 0.24 ms.
+    assert!(
+        (a - 0.08e-3).abs() < 1e-12 && (b - 0.16e-3).abs() < 1e-12,
+        "[{a}, {b}]"
+    );
+    let csv = std::fs::read_to_string(dir.path().join("walls/wall.csv")).unwrap();
+    let (t, p) = (column(&csv, "time_s"), column(&csv, "centre_pressure_Pa"));
+    let third = (b - a) / 3.0;
+    let mean = trapezoid_mean(&t, &p, a, b);
+    let first = trapezoid_mean(&t, &p, a, a + third);
+    let last = trapezoid_mean(&t, &p, b - third, b);
+    let drift = m["wall.wall.steady_drift"];
+    println!(
+        "{} particles, {} steps: window mean {:.3} MPa, thirds {:.3} and {:.3} MPa, drift {drift:+.3}",
+        s.particles,
+        s.steps,
+        mean / 1e6,
+        first / 1e6,
+        last / 1e6
+    );
+    let close = |x: f64, y: f64| (x - y).abs() <= 1e-9 * y.abs().max(1.0);
+    assert!(close(m["wall.wall.steady_pressure"], mean), "mean {mean}");
+    assert!(
+        close(m["wall.wall.steady_first_third"], first),
+        "first {first}"
+    );
+    assert!(close(m["wall.wall.steady_last_third"], last), "last {last}");
+    assert!(close(drift, (last - first) / mean), "drift {drift}");
+    // The bird is in contact over the whole window, so each third reads a real pressure.
+    assert!(
+        first > 0.0 && last > 0.0 && mean > 1e6,
+        "{first} {last} {mean}"
+    );
+}

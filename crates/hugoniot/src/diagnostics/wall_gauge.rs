@@ -129,6 +129,38 @@ pub fn window_mean(t: &[f64], y: &[f64], a: f64, b: f64) -> Option<f64> {
     Some(integral / (b - a))
 }
 
+/// The relative drift over the steady window beyond which `hugoniot run` warns that the
+/// window's mean is not a steady pressure. The centre cell of the V5 example (a 100 mm bird)
+/// drifts by -19% over its [T/3, 2T/3] at 0.8 mm; that of the same bird 200 mm long, whose
+/// window lies in its steady phase, by -0.3%.
+pub const STEADY_DRIFT_WARN: f64 = 0.1;
+
+/// How far a signal is from steady over a window: the means of its first and last thirds,
+/// and their difference over the mean of the whole window.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Drift {
+    pub first_third: f64,
+    pub last_third: f64,
+    /// (last_third - first_third) / |mean|; None when the mean is zero.
+    pub relative: Option<f64>,
+}
+
+/// The [`Drift`] of `y` over [a, b] (each third a [`window_mean`]); None when the series
+/// does not reach b. A steady signal has a relative drift near 0; the centre pressure of a
+/// bird that is still settling, or already releasing, over [T/3, 2T/3] does not.
+pub fn window_drift(t: &[f64], y: &[f64], a: f64, b: f64) -> Option<Drift> {
+    let third = (b - a) / 3.0;
+    let mean = window_mean(t, y, a, b)?;
+    let first_third = window_mean(t, y, a, a + third)?;
+    let last_third = window_mean(t, y, b - third, b)?;
+    let relative = (mean != 0.0).then(|| (last_third - first_third) / mean.abs());
+    Some(Drift {
+        first_third,
+        last_third,
+        relative,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -168,5 +200,30 @@ mod tests {
         assert_eq!(window_mean(&t, &y, 0.0, 2.0), Some(1.5));
         assert_eq!(window_mean(&t, &y, 1.0, 5.0), None);
         assert_eq!(peak(&t, &y), Some((2.0, 1.0)));
+    }
+
+    #[test]
+    fn the_drift_of_a_ramp_and_of_a_constant() {
+        // y = t on [0, 3]: thirds average 0.5 and 2.5, the window 1.5.
+        let t = [0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0];
+        let d = window_drift(&t, &t, 0.0, 3.0).unwrap();
+        assert!((d.first_third - 0.5).abs() < 1e-12, "{d:?}");
+        assert!((d.last_third - 2.5).abs() < 1e-12, "{d:?}");
+        assert!((d.relative.unwrap() - 2.0 / 1.5).abs() < 1e-12, "{d:?}");
+        // A falling signal drifts negative, whatever its sign.
+        let y: Vec<f64> = t.iter().map(|v| -1.0 - v).collect();
+        let d = window_drift(&t, &y, 0.0, 3.0).unwrap();
+        assert!((d.relative.unwrap() + 2.0 / 2.5).abs() < 1e-12, "{d:?}");
+        let flat = [4.0; 7];
+        let d = window_drift(&t, &flat, 1.0, 2.5).unwrap();
+        assert_eq!(
+            (d.first_third, d.last_third, d.relative),
+            (4.0, 4.0, Some(0.0))
+        );
+        assert_eq!(
+            window_drift(&t, &[0.0; 7], 0.0, 3.0).unwrap().relative,
+            None
+        );
+        assert_eq!(window_drift(&t, &t, 1.0, 3.5), None);
     }
 }
