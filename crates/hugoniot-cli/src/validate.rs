@@ -803,6 +803,19 @@ fn v5_steady(dir: &Path, rows: &mut Vec<Row>) -> Result<()> {
             },
             seed: (v == 100.0).then_some(5.1),
         });
+        // How steady the centre cell is over that window (README: at 100 m/s the window
+        // lies in the nose's transient and the tail's release).
+        rows.push(Row {
+            case: "V5",
+            quantity: format!(
+                "steady state {v} m/s: centre cell drift over the window (last third - first third) / mean"
+            ),
+            unit: "%",
+            computed: 100.0 * metric("steady_drift")?,
+            reference: None,
+            check: Check::Info,
+            seed: None,
+        });
         if v == 100.0 {
             // The part of that reading that is the artificial viscosity between the
             // particles and their wall images (numerical, O(h)), and what is left: the
