@@ -596,7 +596,9 @@ pub fn radial_analytic_series(prefix: &str, ps: f64, a: f64, r_max: f64) -> [Ser
 /// Per wall (`walls/NAME.csv`): `wall_NAME_centre.png` (the centre cell's contact pressure,
 /// raw and low-passed at 1 MHz, with Wilbeck's p_H and the steady pressure of the run's
 /// summary), `wall_NAME_map.png` (every gauge cell at the snapshot of largest total
-/// pressure) and, when the run reached the steady window, `wall_NAME_radial.png` (each
+/// pressure) and, when the run reached the steady window, `wall_NAME_steady.png` (the centre
+/// cell and node from T/6 on, with the window's mean and the means of its first and last
+/// thirds) and `wall_NAME_radial.png` (each
 /// cell's steady pressure against its radius, with seed 003's two analytic curves).
 fn plot_walls(dir: &Path, plots: &Path) -> Result<Vec<PathBuf>> {
     let walls = dir.join("walls");
@@ -667,6 +669,58 @@ fn plot_walls(dir: &Path, plots: &Path) -> Result<Vec<PathBuf>> {
             &hlines,
         )?;
         out.push(path);
+        // The steady phase on its own scale (the shock peak dwarfs it above): from T/6 to
+        // the end, with the window's mean and the means of its first and last thirds, over
+        // those thirds (how far the window is from steady: `steady_drift`).
+        if let (Some(a), Some(b), Some(ps)) = (
+            metric(&name, "steady_window_start"),
+            metric(&name, "steady_window_end"),
+            metric(&name, "steady_pressure"),
+        ) {
+            // `series` is in us and MPa.
+            let from = 0.5 * a * 1e6;
+            let mut steady: Vec<Series> = series
+                .iter()
+                .map(|s| {
+                    let (x, y) =
+                        s.x.iter()
+                            .zip(&s.y)
+                            .filter(|(t, _)| **t >= from)
+                            .map(|(t, v)| (*t, *v))
+                            .unzip();
+                    Series::new(s.label.clone(), x, y)
+                })
+                .collect();
+            let third = (b - a) / 3.0;
+            for (label, key, t0) in [
+                ("mean of the window's first third", "steady_first_third", a),
+                ("mean of its last third", "steady_last_third", b - third),
+            ] {
+                if let Some(m) = metric(&name, key) {
+                    steady.push(Series::new(label, us(&[t0, t0 + third]), mpa(&[m, m])));
+                }
+            }
+            let mut hl = vec![(
+                format!("mean over [T/3, 2T/3]: {:.3} MPa", ps / 1e6),
+                ps / 1e6,
+            )];
+            if let Some(pw) = metric(&name, "steady_pressure_wilbeck") {
+                hl.push((format!("Wilbeck rho v^2/2: {:.3} MPa", pw / 1e6), pw / 1e6));
+            }
+            let drift = metric(&name, "steady_drift")
+                .map(|d| format!(" (drift {:+.0}% over the window)", 100.0 * d))
+                .unwrap_or_default();
+            let path = plots.join(format!("wall_{name}_steady.png"));
+            line_chart(
+                &path,
+                &format!("Wall `{name}`: the centre cell in the steady phase{drift}"),
+                "time [us]",
+                "contact pressure [MPa]",
+                &steady,
+                &hl,
+            )?;
+            out.push(path);
+        }
         if let Some(map) = read_csv(&walls.join(format!("{name}_map.csv")))? {
             if let (Some(c_t), Some(c_u), Some(c_w), Some(c_p)) = (
                 map.col("time_s"),

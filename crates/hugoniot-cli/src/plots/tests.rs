@@ -197,3 +197,54 @@ fn plot_run_on_dir() {
         println!("{}", f.display());
     }
 }
+
+/// A wall whose run reached its steady window gets the steady phase on its own chart, with
+/// the window's mean and the means of its first and last thirds; a wall that did not (no
+/// window in the summary) gets only the full history.
+#[test]
+fn a_wall_with_a_steady_window_gets_the_steady_chart() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::create_dir_all(d.join("walls")).unwrap();
+    let mut csv = String::from("time_s,centre_pressure_Pa,centre_node_pressure_Pa\n");
+    for i in 0..=700 {
+        let t = i as f64 * 1e-6;
+        // A shock, then a pressure falling through the window.
+        let p = if i < 5 { 180e6 } else { 6e6 - 2e6 * t / 0.7e-3 };
+        csv.push_str(&format!("{t},{p},{}\n", 0.95 * p));
+    }
+    std::fs::write(d.join("walls/plate.csv"), &csv).unwrap();
+    let names = |files: Vec<PathBuf>| -> Vec<String> {
+        files
+            .iter()
+            .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+            .collect()
+    };
+    let before = names(plot_run(d, &[]).unwrap());
+    assert!(
+        before.contains(&"wall_plate_centre.png".to_string()),
+        "{before:?}"
+    );
+    assert!(
+        !before.iter().any(|n| n.ends_with("_steady.png")),
+        "{before:?}"
+    );
+    let summary = r#"{"metrics": {
+        "wall.plate.steady_pressure": 5.05e6,
+        "wall.plate.steady_window_start": 3.333e-4,
+        "wall.plate.steady_window_end": 6.667e-4,
+        "wall.plate.steady_pressure_wilbeck": 5.2e6,
+        "wall.plate.steady_first_third": 5.7e6,
+        "wall.plate.steady_last_third": 4.4e6,
+        "wall.plate.steady_drift": -0.25}}"#;
+    std::fs::write(d.join("summary.json"), summary).unwrap();
+    let files = plot_run(d, &[]).unwrap();
+    let after = names(files.clone());
+    assert!(
+        after.contains(&"wall_plate_steady.png".to_string()),
+        "{after:?}"
+    );
+    for f in &files {
+        big_png(f);
+    }
+}
