@@ -621,6 +621,12 @@ fn print_summary(s: &RunSummary) {
     for (k, v) in &s.metrics {
         if let Some(name) = k
             .strip_prefix("wall.")
+            .and_then(|k| k.strip_suffix(".impulse_normal"))
+        {
+            println!("{}", wall_line(&s.metrics, name, *v));
+        }
+        if let Some(name) = k
+            .strip_prefix("wall.")
             .and_then(|k| k.strip_suffix(".steady_pressure"))
         {
             for line in steady_lines(&s.metrics, name, *v) {
@@ -678,6 +684,29 @@ fn print_summary(s: &RunSummary) {
             );
         }
     }
+}
+
+/// A wall's impulse and shock, from a run's summary metrics: the line `hugoniot run` prints.
+fn wall_line(metrics: &BTreeMap<String, f64>, name: &str, impulse: f64) -> String {
+    let get = |m: &str| metrics.get(&format!("wall.{name}.{m}")).copied();
+    let mut line =
+        format!("  wall {name:<25} impulse {impulse:.4e} N s (normal, the modelled particles)");
+    if let (Some(p), Some(t)) = (get("centre_peak"), get("centre_peak_time")) {
+        line += &format!("; centre cell peak {:.4} MPa at {:.3} us", p / 1e6, t * 1e6);
+        if let Some(f) = get("centre_peak_1mhz") {
+            line += &format!(" (1 MHz low-pass {:.4} MPa)", f / 1e6);
+        }
+    }
+    if let Some(p_h) = get("p_h") {
+        line += &format!("; Wilbeck p_H {:.4} MPa", p_h / 1e6);
+    }
+    if let Some(d) = get("shock_duration") {
+        line += &format!(", shock duration {:.3} us", d * 1e6);
+    }
+    if let Some(m) = get("centre_shock_mean") {
+        line += &format!(", shock plateau {:.4} MPa", m / 1e6);
+    }
+    line
 }
 
 /// A wall's steady pressure over [T/3, 2T/3] against Wilbeck's, from a run's summary
@@ -768,5 +797,37 @@ mod tests {
         let mut m = bird(-0.3);
         m.remove("wall.plate.steady_drift");
         assert_eq!(steady_lines(&m, "plate", 5.58e6).len(), 1);
+    }
+
+    #[test]
+    fn the_wall_line_has_what_the_run_measured() {
+        let m: BTreeMap<String, f64> = [
+            ("centre_peak", 2.071e8),
+            ("centre_peak_time", 2.5e-6),
+            ("centre_peak_1mhz", 2.0e8),
+            ("p_h", 1.8169e8),
+            ("shock_duration", 3.71e-6),
+            ("centre_shock_mean", 1.764e8),
+        ]
+        .into_iter()
+        .map(|(k, v)| (format!("wall.plate.{k}"), v))
+        .collect();
+        let line = wall_line(&m, "plate", 0.125);
+        for want in [
+            "impulse 1.2500e-1 N s",
+            "centre cell peak 207.1000 MPa at 2.500 us",
+            "(1 MHz low-pass 200.0000 MPa)",
+            "Wilbeck p_H 181.6900 MPa",
+            "shock duration 3.710 us",
+            "shock plateau 176.4000 MPa",
+        ] {
+            assert!(line.contains(want), "{want:?} not in {line}");
+        }
+        // A wall that saw no contact has only its impulse.
+        let bare = wall_line(&BTreeMap::new(), "plate", 0.0);
+        assert!(
+            bare.contains("impulse 0.0000e0 N s") && !bare.contains("peak"),
+            "{bare}"
+        );
     }
 }
