@@ -756,8 +756,16 @@ fn steady_lines(metrics: &BTreeMap<String, f64>, name: &str, mean: f64) -> Vec<S
 mod tests {
     use super::*;
 
+    /// Summary metrics of a wall named `plate`.
+    fn plate(pairs: &[(&str, f64)]) -> BTreeMap<String, f64> {
+        pairs
+            .iter()
+            .map(|(k, v)| (format!("wall.plate.{k}"), *v))
+            .collect()
+    }
+
     fn bird(drift: f64) -> BTreeMap<String, f64> {
-        [
+        plate(&[
             ("steady_pressure", 5.58e6),
             ("steady_window_start", 1.0e-3 / 3.0),
             ("steady_window_end", 2.0e-3 / 3.0),
@@ -766,10 +774,7 @@ mod tests {
             ("steady_first_third", 6.0e6),
             ("steady_last_third", 6.0e6 + drift * 5.58e6),
             ("steady_drift", drift),
-        ]
-        .into_iter()
-        .map(|(k, v)| (format!("wall.plate.{k}"), v))
-        .collect()
+        ])
     }
 
     #[test]
@@ -801,17 +806,14 @@ mod tests {
 
     #[test]
     fn the_wall_line_has_what_the_run_measured() {
-        let m: BTreeMap<String, f64> = [
+        let m = plate(&[
             ("centre_peak", 2.071e8),
             ("centre_peak_time", 2.5e-6),
             ("centre_peak_1mhz", 2.0e8),
             ("p_h", 1.8169e8),
             ("shock_duration", 3.71e-6),
             ("centre_shock_mean", 1.764e8),
-        ]
-        .into_iter()
-        .map(|(k, v)| (format!("wall.plate.{k}"), v))
-        .collect();
+        ]);
         let line = wall_line(&m, "plate", 0.125);
         for want in [
             "impulse 1.2500e-1 N s",

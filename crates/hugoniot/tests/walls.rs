@@ -377,37 +377,44 @@ fn a_body_behind_a_wall_is_refused() {
     );
 }
 
-/// A bird (a hemispherical-ended gelatine cylinder, d 50 mm) splashing on a mirror wall
-/// for 100 us, coarse (2 mm): the ghosts are the exact mirror of the particles near the
-/// wall, so energy stays conserved through the splash. (With ghosts for the compressed
-/// particles only, this case gained 70% of its kinetic energy by 120 us and blew up.)
-#[test]
-fn a_splashing_bird_on_a_mirror_wall_conserves_energy() {
-    let text = r#"
-title = "splash"
+/// A quarter model of a hemispherical-ended gelatine bird (radius and length in m) at
+/// 100 m/s on a mirror wall at z = 0, with the symmetry planes x = 0 and y = 0. `materials`
+/// is TOML put before the body (a `[materials.gelatine]` override, or nothing).
+fn quarter_bird(
+    title: &str,
+    end: f64,
+    output_every: f64,
+    materials: &str,
+    (radius, length, spacing): (f64, f64, f64),
+    gauge_cell: f64,
+) -> String {
+    format!(
+        r#"
+title = "{title}"
 dimension = 3
 [time]
-end = 1.0e-4
+end = {end:e}
 cfl = 0.3
-output_every = 5.0e-5
+output_every = {output_every:e}
 [sph]
 kernel = "cubic_spline"
 h_factor = 1.2
 variable_h = true
-viscosity = { alpha = 0.5, beta = 1.0, eta = 0.1 }
+viscosity = {{ alpha = 0.5, beta = 1.0, eta = 0.1 }}
+{materials}
 [[bodies]]
 name = "bird"
 material = "gelatine"
-shape = { capsule = { base = [0.0, 0.0, 0.0], axis = [0.0, 0.0, 1.0], radius = 25.0e-3, length = 100.0e-3 } }
+shape = {{ capsule = {{ base = [0.0, 0.0, 0.0], axis = [0.0, 0.0, 1.0], radius = {radius:e}, length = {length:e} }} }}
 lattice_origin = [0.0, 0.0, 0.0]
-spacing = 2.0e-3
+spacing = {spacing:e}
 velocity = [0.0, 0.0, -100.0]
 [[walls]]
 name = "wall"
 point = [0.0, 0.0, 0.0]
 normal = [0.0, 0.0, 1.0]
-contact = { model = "mirror" }
-gauge_cell = 8.0e-3
+contact = {{ model = "mirror" }}
+gauge_cell = {gauge_cell:e}
 [[symmetry_planes]]
 point = [0.0, 0.0, 0.0]
 normal = [1.0, 0.0, 0.0]
@@ -416,9 +423,26 @@ point = [0.0, 0.0, 0.0]
 normal = [0.0, 1.0, 0.0]
 [output]
 directory = "unused"
-"#;
+"#
+    )
+}
+
+/// A bird (a hemispherical-ended gelatine cylinder, d 50 mm) splashing on a mirror wall
+/// for 100 us, coarse (2 mm): the ghosts are the exact mirror of the particles near the
+/// wall, so energy stays conserved through the splash. (With ghosts for the compressed
+/// particles only, this case gained 70% of its kinetic energy by 120 us and blew up.)
+#[test]
+fn a_splashing_bird_on_a_mirror_wall_conserves_energy() {
+    let text = quarter_bird(
+        "splash",
+        1.0e-4,
+        5.0e-5,
+        "",
+        (25.0e-3, 100.0e-3, 2.0e-3),
+        8.0e-3,
+    );
     let dir = tempfile::tempdir().unwrap();
-    let s = run_in(text, dir.path());
+    let s = run_in(&text, dir.path());
     let hist = std::fs::read_to_string(dir.path().join("history.csv")).unwrap();
     let errs = column(&hist, "energy_error");
     let worst = errs.iter().map(|e| e.abs()).fold(0.0, f64::max);
@@ -543,44 +567,16 @@ fn trapezoid_mean(t: &[f64], y: &[f64], a: f64, b: f64) -> f64 {
 /// last thirds, and their difference over the window's mean), read from walls/wall.csv.
 #[test]
 fn the_summary_says_how_steady_the_window_is() {
-    let text = r#"
-title = "small bird past its steady window"
-dimension = 3
-[time]
-end = 1.7e-4
-cfl = 0.3
-output_every = 1.7e-4
-[sph]
-kernel = "cubic_spline"
-h_factor = 1.2
-variable_h = true
-viscosity = { alpha = 0.5, beta = 1.0, eta = 0.1 }
-[materials.gelatine]
-failure = { model = "pressure_cutoff", min_pressure = -1.0e6 }
-[[bodies]]
-name = "bird"
-material = "gelatine"
-shape = { capsule = { base = [0.0, 0.0, 0.0], axis = [0.0, 0.0, 1.0], radius = 6.0e-3, length = 24.0e-3 } }
-lattice_origin = [0.0, 0.0, 0.0]
-spacing = 1.0e-3
-velocity = [0.0, 0.0, -100.0]
-[[walls]]
-name = "wall"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-contact = { model = "mirror" }
-gauge_cell = 4.0e-3
-[[symmetry_planes]]
-point = [0.0, 0.0, 0.0]
-normal = [1.0, 0.0, 0.0]
-[[symmetry_planes]]
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 1.0, 0.0]
-[output]
-directory = "unused"
-"#;
+    let text = quarter_bird(
+        "small bird past its steady window",
+        1.7e-4,
+        1.7e-4,
+        "[materials.gelatine]\nfailure = { model = \"pressure_cutoff\", min_pressure = -1.0e6 }",
+        (6.0e-3, 24.0e-3, 1.0e-3),
+        4.0e-3,
+    );
     let dir = tempfile::tempdir().unwrap();
-    let s = run_in(text, dir.path());
+    let s = run_in(&text, dir.path());
     let m = &s.metrics;
     let (a, b) = (
         m["wall.wall.steady_window_start"],
