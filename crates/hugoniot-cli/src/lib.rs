@@ -624,13 +624,10 @@ fn print_summary(s: &RunSummary) {
             .and_then(|k| k.strip_suffix(".impulse_normal"))
         {
             println!("{}", wall_line(&s.metrics, name, *v));
-        }
-        if let Some(name) = k
-            .strip_prefix("wall.")
-            .and_then(|k| k.strip_suffix(".steady_pressure"))
-        {
-            for line in steady_lines(&s.metrics, name, *v) {
-                println!("{line}");
+            if let Some(mean) = wall_metric(&s.metrics, name)("steady_pressure") {
+                for line in steady_lines(&s.metrics, name, mean) {
+                    println!("{line}");
+                }
             }
         }
         if let Some(name) = k.strip_suffix(".hel") {
@@ -686,9 +683,17 @@ fn print_summary(s: &RunSummary) {
     }
 }
 
+/// The summary metric `wall.NAME.KEY`, by KEY.
+fn wall_metric<'a>(
+    metrics: &'a BTreeMap<String, f64>,
+    name: &'a str,
+) -> impl Fn(&str) -> Option<f64> + 'a {
+    move |key| metrics.get(&format!("wall.{name}.{key}")).copied()
+}
+
 /// A wall's impulse and shock, from a run's summary metrics: the line `hugoniot run` prints.
 fn wall_line(metrics: &BTreeMap<String, f64>, name: &str, impulse: f64) -> String {
-    let get = |m: &str| metrics.get(&format!("wall.{name}.{m}")).copied();
+    let get = wall_metric(metrics, name);
     let mut line =
         format!("  wall {name:<25} impulse {impulse:.4e} N s (normal, the modelled particles)");
     if let (Some(p), Some(t)) = (get("centre_peak"), get("centre_peak_time")) {
@@ -713,7 +718,7 @@ fn wall_line(metrics: &BTreeMap<String, f64>, name: &str, impulse: f64) -> Strin
 /// metrics, and a warning when the centre cell drifts across the window (see
 /// `wall_gauge::window_drift`): the lines `hugoniot run` prints.
 fn steady_lines(metrics: &BTreeMap<String, f64>, name: &str, mean: f64) -> Vec<String> {
-    let get = |m: &str| metrics.get(&format!("wall.{name}.{m}")).copied();
+    let get = wall_metric(metrics, name);
     let ms = |t: Option<f64>| t.unwrap_or(f64::NAN) * 1e3;
     let mut line = format!(
         "  steady {name:<23} {:.4} MPa, the centre cell over [{:.4}, {:.4}] ms",
