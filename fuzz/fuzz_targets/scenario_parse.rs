@@ -1,7 +1,7 @@
 //! The scenario parser and validator on arbitrary bytes (read as lossy UTF-8): it must
 //! return Ok or an error with a message, never panic, and what parses must echo back
 //! (`to_toml`) to the same scenario. The proptest suite `crates/hugoniot/tests/
-//! scenario_fuzz.rs` checks the same property in `cargo test`.
+//! it/scenario_fuzz.rs` checks the same property in `cargo test`.
 #![no_main]
 
 use hugoniot::scenario::{parse, parse_unchecked, to_toml};

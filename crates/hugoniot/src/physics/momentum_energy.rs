@@ -22,7 +22,7 @@ pub(crate) const CHUNK: usize = 64;
 /// is the same physics as PHYSICS.md's p_i/rho_i^2 + p_j/rho_j^2, but across an interface
 /// of very different densities it weights a neighbour by its volume m_j/rho_j rather than
 /// by m_j/rho_i, which cuts the interface defect of a Cu/Al impact from -45% to +8% and of
-/// Al/WSA from -77% to +15% (tests/impedance_mismatch.rs). The pair is still
+/// Al/WSA from -77% to +15% (tests/it/impedance_mismatch.rs). The pair is still
 /// antisymmetric, and the energy equation is the compatible one, so
 /// sum_i m_i (v_i . dv_i/dt + de_i/dt) = 0.
 ///

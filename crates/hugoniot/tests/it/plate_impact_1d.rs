@@ -1,8 +1,7 @@
 //! V1 (seed 000 section 3.1) at a coarse resolution: the plateau, the particle velocity
 //! and the shock front against the Rankine-Hugoniot state; conservation.
 
-mod common;
-use common::*;
+use crate::common::*;
 use hugoniot::analytic::hugoniot::LinearHugoniot;
 use hugoniot::analytic::impedance::impedance_match;
 use hugoniot::simulation::Simulation;

@@ -1,8 +1,7 @@
 //! V1's physics as a wide, thin slab in 2D (plane strain) and 3D: along the axis, away
 //! from the edges, the state at 1 us is the 1D one at the same spacing.
 
-mod common;
-use common::*;
+use crate::common::*;
 use hugoniot::simulation::Simulation;
 
 /// A hydrodynamic Al 2024 slab impact: flyer 3 mm thick, target 7 mm, `half` m half-width.

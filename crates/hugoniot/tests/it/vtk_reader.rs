@@ -4,8 +4,7 @@
 //! Without the wheel the test says how to install it and passes, except under CI (CI=true),
 //! where a missing wheel is a failure.
 
-mod common;
-use common::*;
+use crate::common::*;
 
 fn vtk_available() -> bool {
     std::process::Command::new("python3")
@@ -50,7 +49,7 @@ fn snapshots_load_in_vtk_with_the_values_the_run_wrote() {
     };
     let summary = hugoniot::run::run(&loaded, &opts, &mut |_| {}).unwrap();
     let snapshot = dir.path().join("snapshots/000001.vtu");
-    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/vtk_check.py");
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/it/vtk_check.py");
     for field in ["pressure", "velocity", "body"] {
         let out = std::process::Command::new("python3")
             .args([script, snapshot.to_str().unwrap(), field])

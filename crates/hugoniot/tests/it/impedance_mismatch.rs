@@ -1,8 +1,7 @@
 //! An impedance-mismatched 1D impact (two different library materials, hydrodynamic):
 //! both plates reach the `hugoniot shock` state; the interface defect is measured.
 
-mod common;
-use common::*;
+use crate::common::*;
 use hugoniot::analytic::hugoniot::LinearHugoniot;
 use hugoniot::analytic::impedance::impedance_match;
 use hugoniot::diagnostics::shock::measure_right_running;

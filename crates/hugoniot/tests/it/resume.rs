@@ -4,8 +4,7 @@
 //! last good state. The kill tests of the binary (SIGKILL, SIGTERM) are in the CLI crate.
 #![allow(clippy::result_large_err)]
 
-mod common;
-use common::*;
+use crate::common::*;
 use hugoniot::run::{run, RunError, RunOptions};
 use std::collections::BTreeMap;
 use std::path::Path;

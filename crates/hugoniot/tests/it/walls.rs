@@ -1,8 +1,7 @@
 //! Rigid walls, penalty contact and symmetry planes (PHYSICS.md sections 9 and 12).
 #![allow(clippy::result_large_err)]
 
-mod common;
-use common::*;
+use crate::common::*;
 use hugoniot::run::{run, RunOptions, RunSummary};
 
 /// A gelatine bar (seed 003's material) at 100 m/s on a rigid wall, in 1D: behind the

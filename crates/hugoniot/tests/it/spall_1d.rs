@@ -2,8 +2,7 @@
 //! from the flyer's rear face and from the target's free surface meet inside the target and
 //! put it into tension; with `max_principal_stress` the damage appears where they meet.
 
-mod common;
-use common::*;
+use crate::common::*;
 use hugoniot::analytic::hugoniot::LinearHugoniot;
 use hugoniot::analytic::spall::release_meeting_point;
 use hugoniot::eos::Eos;

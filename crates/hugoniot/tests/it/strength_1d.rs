@@ -1,7 +1,6 @@
 //! Strength in 1D (uniaxial strain): elastic waves at C_L, and the flyer-plate free surface.
 
-mod common;
-use common::*;
+use crate::common::*;
 use hugoniot::diagnostics::shock::measure_right_running;
 use hugoniot::simulation::Simulation;
 

@@ -2,8 +2,7 @@
 //! 2D. Without artificial stress the tension in the rebounding rings clumps particles
 //! and the rings break apart; with it they bounce and stay whole.
 
-mod common;
-use common::*;
+use crate::common::*;
 use hugoniot::neighbors::CellGrid;
 use hugoniot::simulation::Simulation;
 

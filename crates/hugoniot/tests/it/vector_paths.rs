@@ -3,9 +3,7 @@
 //! strength and the gradient correction, and a bird on a mirror wall with symmetry planes,
 //! each run on every path the CPU has, must write the same history and energy error.
 
-mod common;
-
-use common::load;
+use crate::common::load;
 use hugoniot::physics::isa::{force_isa, Isa};
 use hugoniot::run::{run, RunOptions};
 

@@ -1,8 +1,7 @@
 //! Every kernel, summation density and XSPH on V1 at a coarse resolution: each reaches the
 //! Rankine-Hugoniot plateau and conserves momentum.
 
-mod common;
-use common::*;
+use crate::common::*;
 use hugoniot::simulation::Simulation;
 
 const P_REF: f64 = 8.3508e9;

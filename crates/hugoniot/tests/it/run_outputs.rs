@@ -1,8 +1,7 @@
 //! A whole run through `run::run`: probe plateaus in the summary, point probes against
 //! particle probes, and the files a run writes.
 
-mod common;
-use common::*;
+use crate::common::*;
 use hugoniot::run::{run, RunOptions};
 
 #[test]

@@ -1,0 +1,22 @@
+//! The library's integration tests, as one test binary: each module is one subject (a
+//! validation case, an option, the parser, checkpoints). One binary links and optimises
+//! the library once, where a binary per file did it fifteen times (the release profile's
+//! fat LTO): `cargo test --release` from a clean clone compiled in about half the time.
+
+mod common;
+
+mod impedance_mismatch;
+mod plate_impact_1d;
+mod plate_impact_multid;
+mod resume;
+mod rubber_rings;
+mod run_outputs;
+mod scenario_errors;
+mod scenario_fuzz;
+mod scenario_roundtrip;
+mod spall_1d;
+mod sph_options;
+mod strength_1d;
+mod vector_paths;
+mod vtk_reader;
+mod walls;
