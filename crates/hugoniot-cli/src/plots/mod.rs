@@ -26,7 +26,7 @@ use plotters::prelude::*;
 pub use colormap::ColorMap;
 pub use run::radial_analytic_series;
 
-/// A named line of a chart: points (x[i], y[i]) in the chart's units.
+/// A named line of a chart: points `(x[i], y[i])` in the chart's units.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Series {
     pub label: String,
@@ -575,7 +575,7 @@ fn particle_unit(field: &str, max_abs: f64) -> (&'static str, f64) {
     }
 }
 
-/// An x-t diagram: a 2D image of values[k][i] at times t[k] (s) and positions x[i] (m),
+/// An x-t diagram: a 2D image of `values[k][i]` at times `t[k]` (s) and positions `x[i]` (m),
 /// diverging colour map for pressure and stress (viridis otherwise), a colour bar, axes in
 /// mm and us (ms when t ends after 1 ms), with `lines` drawn over it (x in mm, y in us).
 pub fn xt_diagram(

@@ -168,7 +168,7 @@ impl Kernel {
     }
 
     /// `grad_over_r` of many pairs, with 1/r given too (the pair loops get every reciprocal
-    /// of a pair from one division): out[k] = sigma inv_h^(d+1) f'(r inv_h) inv_r, 0 where
+    /// of a pair from one division): `out[k] = sigma inv_h^(d+1) f'(r inv_h) inv_r`, 0 where
     /// r = 0 (inv_r is then ignored), over the shortest of the slices. The kind and
     /// dimension are matched once, outside the loop, so that the loop is straight
     /// arithmetic the compiler vectorises.

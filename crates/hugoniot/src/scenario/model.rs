@@ -284,7 +284,7 @@ pub struct Profile {
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct OutputConfig {
-    /// default out/<file stem>.
+    /// default `out/<file stem>`.
     pub directory: std::path::PathBuf,
     /// default ["pressure", "density", "velocity"].
     pub snapshot_fields: Vec<Field>,
