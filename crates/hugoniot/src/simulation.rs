@@ -1,7 +1,7 @@
 //! The solver for one dimension D: setup, rate evaluation and the time step.
 
 use crate::boundary::symmetry::{Plane, Symmetry};
-use crate::boundary::walls::{self, ContactParams, Wall, WallSample};
+use crate::boundary::walls::{self, ContactParams, Wall, WallSample, WallScratch};
 use crate::integrate::{self, HalfStep};
 use crate::kernel::Kernel;
 use crate::material::{Failure, Material, Strength};
@@ -54,6 +54,11 @@ pub struct Simulation<const D: usize> {
     pub walls: Vec<Wall<D>>,
     /// What each wall did at the last evaluation (the state at `time`).
     pub wall_samples: Vec<WallSample>,
+    /// Within `advance`: the samples at the start of the step (swapped with
+    /// `wall_samples`, so that the next evaluation writes into the older buffers).
+    wall_samples_before: Vec<WallSample>,
+    /// The buffers `apply_walls` reuses.
+    wall_scratch: WallScratch<D>,
     /// Impulse each wall gave the modelled particles since t = 0, N s (vector).
     pub wall_impulse: Vec<Vec<f64>>,
     /// Energy the particles gave to the walls since t = 0, J (stored in penalty springs,
@@ -133,6 +138,8 @@ impl<const D: usize> Simulation<D> {
             wall_impulse: vec![vec![0.0; D]; walls.len()],
             walls,
             wall_samples: Vec::new(),
+            wall_samples_before: Vec::new(),
+            wall_scratch: WallScratch::default(),
             contact_work: 0.0,
             contact_acc: Vec::new(),
             contact_acc_prev: Vec::new(),
@@ -340,8 +347,12 @@ impl<const D: usize> Simulation<D> {
         self.update_eos();
         self.stage_times.constitutive += clock.lap();
         if let Some((epsilon, _)) = self.params.artificial_stress {
-            self.rates.art_stress =
-                crate::physics::artificial_stress::artificial_stress(&self.particles, n, epsilon);
+            crate::physics::artificial_stress::artificial_stress(
+                &self.particles,
+                n,
+                epsilon,
+                &mut self.rates.art_stress,
+            );
             if self.symmetry.ghosts() > 0 {
                 self.symmetry.mirror_matrices(&mut self.rates.art_stress, n);
             }
@@ -362,7 +373,7 @@ impl<const D: usize> Simulation<D> {
                     f64::INFINITY
                 },
             };
-            self.wall_samples = walls::apply_walls(
+            walls::apply_walls(
                 &self.walls,
                 &self.particles,
                 n,
@@ -374,6 +385,8 @@ impl<const D: usize> Simulation<D> {
                 &mut self.rates.acc,
                 &mut self.contact_acc,
                 &mut self.contact_stiffness,
+                &mut self.wall_samples,
+                &mut self.wall_scratch,
             );
         }
         if self.particles.len() > n {
@@ -446,16 +459,12 @@ impl<const D: usize> Simulation<D> {
         }
         self.stage_times.constitutive += clock.lap();
         integrate::kick_drift(&mut self.particles, &self.rates, dt, sum, &mut self.half);
-        let walls_before = if self.walls.is_empty() {
-            Vec::new()
-        } else {
+        if !self.walls.is_empty() {
             std::mem::swap(&mut self.contact_acc, &mut self.contact_acc_prev);
-            // Only the total forces are needed (for the impulse), not the gauge cells.
-            self.wall_samples
-                .iter()
-                .map(|s| s.force.clone())
-                .collect::<Vec<_>>()
-        };
+            // The samples at the start of the step (for the impulse); the evaluation below
+            // writes the new ones into the buffers of the step before.
+            std::mem::swap(&mut self.wall_samples, &mut self.wall_samples_before);
+        }
         self.stage_times.integration += clock.lap();
         self.step_dt = dt;
         self.evaluate();
@@ -484,7 +493,7 @@ impl<const D: usize> Simulation<D> {
             }
             self.contact_work -= work;
             for (w, after) in self.wall_samples.iter().enumerate() {
-                let before = walls_before.get(w).map(|f| f.as_slice());
+                let before = self.wall_samples_before.get(w).map(|s| s.force.as_slice());
                 for k in 0..D {
                     let f0 = before.map_or(0.0, |f| f[k]);
                     self.wall_impulse[w][k] += 0.5 * dt * (f0 + after.force[k]);

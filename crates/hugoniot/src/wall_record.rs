@@ -207,7 +207,11 @@ impl WallRecorder {
                     rec.window_time += dt;
                 }
             }
-            rec.last = Some((sim.time, s.cells.clone()));
+            // The cells of this row, in the buffer of the last (no allocation a step).
+            let (t_last, cells) = rec.last.get_or_insert_with(|| (sim.time, Vec::new()));
+            *t_last = sim.time;
+            cells.clear();
+            cells.extend_from_slice(&s.cells);
         }
         Ok(())
     }

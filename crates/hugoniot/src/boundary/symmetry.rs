@@ -127,7 +127,9 @@ impl<const D: usize> Symmetry<D> {
     pub fn fill(&mut self, p: &mut Particles<D>, n_owned: usize, range: f64) {
         debug_assert_eq!(p.len(), n_owned);
         self.clear();
-        for pl in self.planes.clone() {
+        // By index, a copy of one plane at a time (a clone of the list allocated every step).
+        for k in 0..self.planes.len() {
+            let pl = self.planes[k];
             self.mirror_across(p, n_owned, range, &pl, |_, _| true);
         }
     }
@@ -195,10 +197,13 @@ impl<const D: usize> Symmetry<D> {
         }
     }
 
-    /// Every image of `x` in the full model (x itself first): one per subset of the planes,
-    /// applied in order. A quarter model (two planes) gives four.
-    pub fn images(&self, x: &Vector<D>) -> Vec<Vector<D>> {
-        let mut out = vec![*x];
+    /// Every image of `x` in the full model (x itself first), into `out` (cleared first):
+    /// one per subset of the planes, applied in order. A quarter model (two planes) gives
+    /// four. The wall gauge asks for the images of every particle in contact at every step,
+    /// so it passes one buffer for all of them.
+    pub fn images_into(&self, x: &Vector<D>, out: &mut Vec<Vector<D>>) {
+        out.clear();
+        out.push(*x);
         for pl in &self.planes {
             let k = out.len();
             for q in 0..k {
@@ -206,7 +211,6 @@ impl<const D: usize> Symmetry<D> {
                 out.push(m);
             }
         }
-        out
     }
 }
 
@@ -276,7 +280,9 @@ mod tests {
         assert_eq!(p.v[c], [-1.0, -2.0]);
         assert!((p.stress_dev[c][3] - 0.5).abs() < 1e-15);
         assert!((p.stress_dev[k][3] + 0.5).abs() < 1e-15);
-        assert_eq!(sym.images(&[0.05, 0.05]).len(), 4);
+        let mut images = Vec::new();
+        sym.images_into(&[0.05, 0.05], &mut images);
+        assert_eq!(images.len(), 4);
         // Removing the ghosts restores the owned particles.
         p.truncate(3);
         assert_eq!(p.len(), 3);

@@ -276,7 +276,8 @@ pub struct ContactParams {
 /// Contact accelerations of the owned particles from every wall, added into `acc`; the
 /// per-particle acceleration the walls add beyond the SPH sums is also written to
 /// `contact_acc` (for the contact work) and the largest stiffness of a wall each particle touches to `contact_stiffness`
-/// (for the time step). Returns one sample per wall.
+/// (for the time step). One sample per wall goes to `samples`, in the buffers of the
+/// samples there (their `force` and `cells`), so a step allocates nothing here.
 ///
 /// `mirror_acc`: for `mirror` walls, the acceleration the mirror ghosts gave each owned
 /// particle in pass 2 (already in `acc`); it is attributed to the nearest mirror wall over
@@ -294,24 +295,31 @@ pub fn apply_walls<const D: usize>(
     acc: &mut [Vector<D>],
     contact_acc: &mut Vec<Vector<D>>,
     contact_stiffness: &mut Vec<f64>,
-) -> Vec<WallSample> {
+    samples: &mut Vec<WallSample>,
+    scratch: &mut WallScratch<D>,
+) {
     contact_acc.clear();
     contact_acc.resize(n, [0.0; D]);
     contact_stiffness.clear();
     contact_stiffness.resize(n, 0.0);
-    let mut samples = Vec::with_capacity(walls.len());
-    for wall in walls {
+    samples.resize_with(walls.len(), WallSample::default);
+    let WallScratch { forces, images } = scratch;
+    for (wall, s) in walls.iter().zip(samples.iter_mut()) {
         // Per particle: (force vector, normal force) for those in contact.
-        let forces: Vec<Option<(Vector<D>, f64)>> = (0..n)
-            .into_par_iter()
-            .map(|i| match wall.model {
-                ContactModel::Mirror => mirror_force(walls, wall, p, i, prm, mirror_acc),
-                _ => contact_force(wall, p, i, prm, contact_speed[i]),
-            })
-            .collect();
-        let mut s = WallSample {
-            force: vec![0.0; D],
-            cells: vec![0.0; wall.gauge.len()],
+        forces.clear();
+        forces.par_extend((0..n).into_par_iter().map(|i| match wall.model {
+            ContactModel::Mirror => mirror_force(walls, wall, p, i, prm, mirror_acc),
+            _ => contact_force(wall, p, i, prm, contact_speed[i]),
+        }));
+        // This step's sample, in the buffers of the one it replaces.
+        let (mut force, mut cells) = (std::mem::take(&mut s.force), std::mem::take(&mut s.cells));
+        force.clear();
+        force.resize(D, 0.0);
+        cells.clear();
+        cells.resize(wall.gauge.len(), 0.0);
+        *s = WallSample {
+            force,
+            cells,
             ..Default::default()
         };
         for (i, f) in forces.iter().enumerate() {
@@ -335,9 +343,10 @@ pub fn apply_walls<const D: usize>(
                 Some(a) if wall.model == ContactModel::Mirror => p.mass[i] * dot(a, &wall.normal),
                 _ => 0.0,
             };
-            for x in symmetry.images(&p.x[i]) {
+            symmetry.images_into(&p.x[i], images);
+            for x in images.iter() {
                 s.force_normal_full += fn_;
-                let (u, w) = wall.in_plane(&x);
+                let (u, w) = wall.in_plane(x);
                 let nw = wall.gauge.node_weight(u, w, D);
                 s.centre_node += nw * fn_;
                 s.centre_node_viscous += nw * fn_av;
@@ -355,9 +364,15 @@ pub fn apply_walls<const D: usize>(
         s.centre_viscous /= wall.gauge.area;
         s.centre_node /= wall.gauge.area;
         s.centre_node_viscous /= wall.gauge.area;
-        samples.push(s);
     }
-    samples
+}
+
+/// The buffers `apply_walls` fills at every evaluation, kept between them: each particle's
+/// contact force, and the mirror images of a point.
+#[derive(Debug, Clone, Default)]
+pub struct WallScratch<const D: usize> {
+    forces: Vec<Option<(Vector<D>, f64)>>,
+    images: Vec<Vector<D>>,
 }
 
 /// The mirror ghosts' force on particle i (N) and its normal part, with Coulomb friction, when `wall` is the nearest mirror wall over i within the ghost range.

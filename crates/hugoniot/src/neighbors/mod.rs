@@ -9,6 +9,7 @@
 use crate::kernel::SUPPORT;
 // The mask of a row runs over whole vectors of this many candidates.
 use crate::physics::isa::LANES;
+use crate::physics::scratch::Pooled;
 use rayon::prelude::*;
 
 #[cfg(target_arch = "x86_64")]
@@ -67,6 +68,11 @@ pub struct CellGrid<const D: usize> {
     /// axis), which are `keys[column[c]..column[c + 1]]` for column c = key / dims[0] (empty
     /// when even the columns are too many: then among all the keys).
     column: Vec<u32>,
+    /// Buffers of `rebuild` kept for the next: each particle's cell key, the fill counters
+    /// of the dense table, the (key, index) entries of the sparse one.
+    scratch_keys: Vec<u64>,
+    scratch_fill: Vec<u32>,
+    scratch_entries: Vec<(u64, u32)>,
 }
 
 impl<const D: usize> CellGrid<D> {
@@ -79,6 +85,31 @@ impl<const D: usize> CellGrid<D> {
     /// half the search radius and reach 2, the candidates fill 5^3 half-cells, (5/6)^3 =
     /// 58% of the volume of 3^3 whole cells.
     pub fn with_reach(x: &[[f64; D]], cell: f64, reach: usize) -> Self {
+        let mut grid = Self::empty();
+        grid.rebuild(x, cell, reach);
+        grid
+    }
+
+    /// A grid of no particles, whose buffers `rebuild` fills.
+    pub fn empty() -> Self {
+        CellGrid {
+            origin: [0.0; D],
+            cell: 1.0,
+            dims: [1; D],
+            reach: 1,
+            members: Vec::new(),
+            start: Vec::new(),
+            keys: Vec::new(),
+            column: Vec::new(),
+            scratch_keys: Vec::new(),
+            scratch_fill: Vec::new(),
+            scratch_entries: Vec::new(),
+        }
+    }
+
+    /// `with_reach` in this grid's buffers: a grid kept between steps (`Pooled`) bins the
+    /// particles again without allocating once its buffers are large enough.
+    pub fn rebuild(&mut self, x: &[[f64; D]], cell: f64, reach: usize) {
         let mut lo = [f64::INFINITY; D];
         let mut hi = [f64::NEG_INFINITY; D];
         for p in x {
@@ -99,21 +130,24 @@ impl<const D: usize> CellGrid<D> {
                 .min(1 << 20);
             lo[k] -= cell;
         }
-        let mut grid = CellGrid {
-            origin: lo,
-            cell,
-            dims,
-            reach: reach.max(1) as i64,
-            members: Vec::new(),
-            start: Vec::new(),
-            keys: Vec::new(),
-            column: Vec::new(),
-        };
-        let keys: Vec<u64> = x
-            .par_iter()
-            .with_min_len(crate::parallel::LIGHT)
-            .map(|p| grid.key(&grid.coords(p)))
-            .collect();
+        self.origin = lo;
+        self.cell = cell;
+        self.dims = dims;
+        self.reach = reach.max(1) as i64;
+        self.members.clear();
+        self.start.clear();
+        self.keys.clear();
+        self.column.clear();
+        let mut keys = std::mem::take(&mut self.scratch_keys);
+        keys.clear();
+        {
+            let grid = &*self;
+            keys.par_extend(
+                x.par_iter()
+                    .with_min_len(crate::parallel::LIGHT)
+                    .map(|p| grid.key(&grid.coords(p))),
+            );
+        }
         let cells = dims
             .iter()
             .try_fold(1u64, |a, &d| a.checked_mul(d))
@@ -126,46 +160,47 @@ impl<const D: usize> CellGrid<D> {
         if cells <= dense_limit {
             // A counting sort: O(N), and a cell's members come out in index order, which
             // is the order the sorted entries give.
-            let mut start = vec![0u32; cells as usize + 1];
+            let start = &mut self.start;
+            start.resize(cells as usize + 1, 0);
             for &k in &keys {
                 start[k as usize + 1] += 1;
             }
             for k in 1..start.len() {
                 start[k] += start[k - 1];
             }
-            let mut fill = start.clone();
-            let mut members = vec![0u32; x.len()];
+            let fill = &mut self.scratch_fill;
+            fill.clear();
+            fill.extend_from_slice(start);
+            let members = &mut self.members;
+            members.resize(x.len(), 0);
             for (i, &k) in keys.iter().enumerate() {
                 let slot = &mut fill[k as usize];
                 members[*slot as usize] = i as u32;
                 *slot += 1;
             }
-            grid.start = start;
-            grid.members = members;
         } else {
             // A sparse box (say, debris spread far): sorted keys, found by binary search.
-            let mut entries: Vec<(u64, u32)> = keys
-                .into_iter()
-                .enumerate()
-                .map(|(i, k)| (k, i as u32))
-                .collect();
+            let entries = &mut self.scratch_entries;
+            entries.clear();
+            entries.extend(keys.iter().enumerate().map(|(i, &k)| (k, i as u32)));
             entries.par_sort_unstable();
-            (grid.keys, grid.members) = entries.into_iter().unzip();
+            self.keys.extend(entries.iter().map(|e| e.0));
+            self.members.extend(entries.iter().map(|e| e.1));
             // A splash along a wall fills a thin sheet of a wide box: its columns are few
             // even where its cells are not.
             let columns = cells / dims[0];
             if columns <= dense_limit {
-                let mut column = vec![0u32; columns as usize + 1];
-                for &k in &grid.keys {
+                let column = &mut self.column;
+                column.resize(columns as usize + 1, 0);
+                for &k in &self.keys {
                     column[(k / dims[0]) as usize + 1] += 1;
                 }
                 for c in 1..column.len() {
                     column[c] += column[c - 1];
                 }
-                grid.column = column;
             }
         }
-        grid
+        self.scratch_keys = keys;
     }
 
     #[inline]
@@ -411,7 +446,9 @@ impl NeighborList {
     ) {
         let h_max = h.iter().cloned().fold(0.0f64, f64::max);
         let cell = (0.5 * (SUPPORT * h_max + delta)).max(f64::MIN_POSITIVE);
-        let grid = CellGrid::with_reach(x, cell, 2);
+        // This thread's grid of the last search (or of the last ghosts), binned again.
+        let mut grid = Pooled::take(|| Box::new(CellGrid::<D>::empty()));
+        grid.rebuild(x, cell, 2);
         self.n = n_query;
         self.rebuild_rows(&grid, x, h, delta);
     }
@@ -725,7 +762,7 @@ crate::physics::isa::lane_dispatch! {
 /// Fill the lists of particles 0..n_query, block by block in parallel: `add(scratch, i, out)`
 /// appends particle i's neighbours to `out` (its block's buffer); each block starts with a
 /// fresh `S::default()` scratch. Any thread count gives the same lists.
-fn fill<S: Default>(
+fn fill<S: Scratch>(
     blocks: &mut Vec<Vec<u32>>,
     starts: &mut Vec<u32>,
     shift: &mut u32,
@@ -743,7 +780,9 @@ fn fill<S: Default>(
         .enumerate()
         .for_each(|(b, (idx, starts))| {
             idx.clear();
-            let mut scratch = S::default();
+            // This thread's scratch of the last block (no allocation per block and search).
+            let mut scratch = Pooled::take(|| Box::new(S::default()));
+            scratch.reset();
             let first = b * block;
             let last = ((b + 1) * block).min(n_query);
             for i in first..last {
@@ -761,6 +800,18 @@ fn fill<S: Default>(
         });
 }
 
+/// The scratch of a block of `fill`, kept between blocks on one thread (`Pooled`).
+trait Scratch: Default + 'static {
+    /// Forget what the last block left that could be taken for this one's (keeping the
+    /// buffers' memory).
+    fn reset(&mut self);
+}
+
+/// The filter's mask: sized and written before each use.
+impl Scratch for Vec<u8> {
+    fn reset(&mut self) {}
+}
+
 /// A block's scratch in `rebuild_rows`: the candidate rows of the last cell, and the mask.
 #[derive(Default)]
 struct RowCache {
@@ -769,10 +820,18 @@ struct RowCache {
     keep: Vec<u8>,
 }
 
+impl Scratch for RowCache {
+    /// The rows belong to another search's grid: empty ranges make the next particle find
+    /// its own.
+    fn reset(&mut self) {
+        self.ranges.clear();
+    }
+}
+
 /// The ghosts of one evaluation (positions `first..` of x) in a cell list of their own.
 struct Ghosts<const D: usize> {
     first: usize,
-    grid: CellGrid<D>,
+    grid: Pooled<CellGrid<D>>,
     /// The box of the ghosts, widened by the largest support: no particle outside it has
     /// a ghost neighbour.
     lo: [f64; D],
@@ -798,9 +857,11 @@ impl<const D: usize> Ghosts<D> {
             }
         }
         let cell = (0.5 * reach).max(f64::MIN_POSITIVE);
+        let mut grid = Pooled::take(|| Box::new(CellGrid::<D>::empty()));
+        grid.rebuild(g, cell, 2);
         Some(Ghosts {
             first,
-            grid: CellGrid::with_reach(g, cell, 2),
+            grid,
             lo,
             hi,
             h_max,

@@ -67,32 +67,31 @@ pub fn sym_eigen<const D: usize>(m: &Matrix<D>) -> ([f64; D], Matrix<D>) {
 }
 
 /// R_i for every owned particle (see the module doc), from the in-plane block of
-/// sigma = -p I + S.
+/// sigma = -p I + S, into `out` (its first n entries; the buffer is kept between steps).
 pub fn artificial_stress<const D: usize>(
     p: &Particles<D>,
     n: usize,
     epsilon: f64,
-) -> Vec<Matrix<D>> {
-    (0..n)
-        .into_par_iter()
-        .map(|i| {
-            let sigma = super::momentum_energy::stress_block::<D>(p.pressure[i], &p.stress_dev[i]);
-            let (lambda, vecs) = sym_eigen(&sigma);
-            let rho2 = p.rho[i] * p.rho[i];
-            let mut r = [[0.0; D]; D];
-            for k in 0..D {
-                if lambda[k] > 0.0 {
-                    let rk = -epsilon * lambda[k] / rho2;
-                    for a in 0..D {
-                        for b in 0..D {
-                            r[a][b] += rk * vecs[a][k] * vecs[b][k];
-                        }
+    out: &mut Vec<Matrix<D>>,
+) {
+    out.clear();
+    out.par_extend((0..n).into_par_iter().map(|i| {
+        let sigma = super::momentum_energy::stress_block::<D>(p.pressure[i], &p.stress_dev[i]);
+        let (lambda, vecs) = sym_eigen(&sigma);
+        let rho2 = p.rho[i] * p.rho[i];
+        let mut r = [[0.0; D]; D];
+        for k in 0..D {
+            if lambda[k] > 0.0 {
+                let rk = -epsilon * lambda[k] / rho2;
+                for a in 0..D {
+                    for b in 0..D {
+                        r[a][b] += rk * vecs[a][k] * vecs[b][k];
                     }
                 }
             }
-            r
-        })
-        .collect()
+        }
+        r
+    }));
 }
 
 #[cfg(test)]

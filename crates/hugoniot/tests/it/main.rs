@@ -5,6 +5,7 @@
 
 mod common;
 
+mod allocation;
 mod impedance_mismatch;
 mod plate_impact_1d;
 mod plate_impact_multid;
