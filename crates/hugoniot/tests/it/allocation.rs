@@ -12,6 +12,7 @@
 //! search, the ghosts' cell grid), none after.
 
 use crate::common::load;
+use crate::vector_paths::BIRD;
 use hugoniot::simulation::Simulation;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -104,41 +105,13 @@ fn allocations_per_step<const D: usize>(text: &str, warm: usize, steps: usize) -
     })
 }
 
-/// A quarter bird on a mirror wall with two symmetry planes (ghosts of both kinds, the
-/// wall gauge with every mirror image), variable h; `skin` 0 searches at every step.
+/// `vector_paths`' quarter bird on a mirror wall with two symmetry planes (ghosts of both
+/// kinds, the wall gauge with every mirror image), variable h; `skin` 0 searches at every
+/// step.
 fn bird(skin: f64) -> String {
-    format!(
-        r#"
-dimension = 3
-[time]
-end = 1.0e-4
-cfl = 0.3
-[sph]
-kernel = "wendland_c2"
-h_factor = 1.3
-variable_h = true
-neighbour_skin = {skin}
-viscosity = {{ alpha = 0.5, beta = 1.0, eta = 0.1 }}
-[[bodies]]
-name = "bird"
-material = "gelatine"
-shape = {{ box = {{ min = [0.0, 0.0, 0.0], max = [3.0e-3, 3.0e-3, 4.0e-3] }} }}
-spacing = 5.0e-4
-velocity = [0.0, 0.0, -100.0]
-[[walls]]
-name = "wall"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-contact = {{ model = "mirror" }}
-gauge_cell = 2.0e-3
-[[symmetry_planes]]
-point = [0.0, 0.0, 0.0]
-normal = [1.0, 0.0, 0.0]
-[[symmetry_planes]]
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 1.0, 0.0]
-"#
-    )
+    let with_skin = format!("variable_h = true\nneighbour_skin = {skin}\n");
+    assert!(BIRD.contains("variable_h = true\n"));
+    BIRD.replace("variable_h = true\n", &with_skin)
 }
 
 #[test]

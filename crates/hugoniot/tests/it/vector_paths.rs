@@ -36,7 +36,8 @@ spacing = 3.0e-4
 directory = "unused"
 "#;
 
-const BIRD: &str = r#"
+/// Also the scenario of `allocation`.
+pub(crate) const BIRD: &str = r#"
 title = "bird on a mirror wall, quarter"
 dimension = 3
 [time]
