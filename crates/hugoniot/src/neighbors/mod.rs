@@ -90,6 +90,14 @@ impl<const D: usize> CellGrid<D> {
         grid
     }
 
+    /// `with_reach` in this thread's grid of the last search or ghosts (`Pooled`), binned
+    /// again: the grids of a step allocate nothing once their buffers are large enough.
+    fn pooled(x: &[[f64; D]], cell: f64, reach: usize) -> Pooled<Self> {
+        let mut grid = Pooled::take(|| Box::new(Self::empty()));
+        grid.rebuild(x, cell, reach);
+        grid
+    }
+
     /// A grid of no particles, whose buffers `rebuild` fills.
     pub fn empty() -> Self {
         CellGrid {
@@ -446,9 +454,7 @@ impl NeighborList {
     ) {
         let h_max = h.iter().cloned().fold(0.0f64, f64::max);
         let cell = (0.5 * (SUPPORT * h_max + delta)).max(f64::MIN_POSITIVE);
-        // This thread's grid of the last search (or of the last ghosts), binned again.
-        let mut grid = Pooled::take(|| Box::new(CellGrid::<D>::empty()));
-        grid.rebuild(x, cell, 2);
+        let grid = CellGrid::pooled(x, cell, 2);
         self.n = n_query;
         self.rebuild_rows(&grid, x, h, delta);
     }
@@ -857,8 +863,7 @@ impl<const D: usize> Ghosts<D> {
             }
         }
         let cell = (0.5 * reach).max(f64::MIN_POSITIVE);
-        let mut grid = Pooled::take(|| Box::new(CellGrid::<D>::empty()));
-        grid.rebuild(g, cell, 2);
+        let grid = CellGrid::pooled(g, cell, 2);
         Some(Ghosts {
             first,
             grid,
