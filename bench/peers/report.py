@@ -132,6 +132,21 @@ def cpu_model():
         return "unknown"
 
 
+def read_clocks(work):
+    """clock.txt of run.sh: one line per timed run, its tag and the probe of every core."""
+    path = os.path.join(work, "clock.txt")
+    out = []
+    if os.path.exists(path):
+        for line in open(path).read().splitlines():
+            parts = line.split()
+            if parts:
+                try:
+                    out.append((parts[0], [float(x) for x in parts[1:]]))
+                except ValueError:
+                    pass
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--work", required=True)
@@ -195,6 +210,14 @@ def main():
             pr = r.get("pair_interactions_ratio")
             print(f"{r['case']:<14} {r['cores']:>5} {r['peer']:<26} {r['particle_steps_ratio']:>27.2f} "
                   f"{(f'{pr:.2f}' if pr else '-'):>18}")
+    clocks = read_clocks(a.work)
+    if clocks:
+        print()
+        print("Clock probe just before each timed run (GHz, the slowest core; `hugoniot bench --clock-only`):")
+        for code in ("hugoniot", "pysph", "lammps"):
+            g = [min(v) for tag, v in clocks if tag.startswith(code) and v]
+            if g:
+                print(f"  {code:<9} {min(g):.2f}-{max(g):.2f} over {len(g)} runs")
     print()
     print("PySPH particles: the 1407 bar particles it integrates (its 80 plate particles are sources only).")
     print(f"Machine: {cpu_model()}, {os.cpu_count()} cores. It may be shared: the figures are as noisy as")
@@ -211,6 +234,7 @@ def main():
         "cpu": cpu_model(),
         "load_average": os.getloadavg(),
         "repeat": a.repeat,
+        "clock_probe_ghz": [{"run": tag, "ghz": v} for tag, v in clocks],
         "runs": rows,
         "ratios": ratios,
         "not_measured": status,

@@ -102,6 +102,13 @@ if [[ $bench -eq 1 ]]; then
     fi
 fi
 
+# The clock every core gets just before a timed run (`hugoniot bench --clock-only`: a chain
+# of dependent additions, one a cycle), one line per run in clock.txt: TAG GHz... A shared
+# machine that slows one code's run shows it here; report.py prints the range.
+probe() {
+    echo "$1 $("$hug" bench --clock-only | sed -n 's/^clock probe: \([0-9. ]*\) GHz.*/\1/p')" >> "$work/clock.txt"
+}
+
 # Our matched bar: run_ours 2d|3d END_TIME REPETITION, on each core count.
 run_ours() {
     local dim=$1 tf=$2 sfx
@@ -110,6 +117,7 @@ run_ours() {
     for n in $cores; do
         step="hugoniot run taylor_bar_$dim.toml --threads $n (run $3 of $repeat)"
         say "$step"
+        probe "hugoniot_${dim}_$n"
         "$hug" run "$work/taylor_bar_$dim.toml" --output "$work/ours_${dim}_$n$sfx" --quiet --threads "$n" --force
     done
 }
@@ -135,6 +143,7 @@ for k in $(seq 1 "$repeat"); do
     for n in $cores; do
         step="PySPH taylor_bar, $n core(s), $steps2d steps (run $k of $repeat)"
         say "$step"
+        probe "pysph_$n"
         if [[ $n -eq 1 ]]; then
             "$py" taylor_bar_s18.py --tf "$tf2d" --timestep $dt2d --disable-output -d "run_1$sfx" > "pysph_1$sfx.log" 2>&1
         else
@@ -157,6 +166,7 @@ for k in $(seq 1 "$repeat"); do
     for n in $cores; do
         step="LAMMPS smd/tlsph Taylor bar, $n core(s), $steps3d steps (run $k of $repeat)"
         say "$step"
+        probe "lammps_$n"
         if [[ $n -eq 1 ]]; then
             "$lmp" -in "$here/taylor_bar_3d.lmp" -var nsteps "$steps3d" -var dt $dt3d -log "log_1$sfx.lammps" -screen none
         else

@@ -57,6 +57,9 @@ pub struct Measurement {
     /// The wall seconds of every repetition, in the order they ran (`--repeat`); the
     /// figures above are those of the fastest.
     pub repeat_wall_seconds: Vec<f64>,
+    /// `clock_probe` on every worker thread at once, just before the run, GHz (empty where
+    /// the probe does not run: not x86-64).
+    pub clock_ghz: Vec<f64>,
 }
 
 impl Measurement {
@@ -97,6 +100,7 @@ impl Measurement {
             "stage_share": self.stage_seconds.shares_json(),
             "repeats": self.repeat_wall_seconds.len(),
             "repeat_wall_seconds": self.repeat_wall_seconds,
+            "clock_probe_ghz": self.clock_ghz,
         })
     }
 }
@@ -280,6 +284,12 @@ pub fn measure(case: &str, threads: usize, steps: Option<u64>) -> Result<Measure
         .num_threads(threads)
         .build()
         .map_err(|e| BenchError::Io(format!("cannot start {threads} threads: {e}")))?;
+    // Every worker at once, as the run will load them.
+    let clock_ghz: Vec<f64> = pool
+        .broadcast(|_| clock_probe())
+        .into_iter()
+        .flatten()
+        .collect();
     let reset = reset_peak_rss();
     let raw = pool.install(|| {
         let _awake = hugoniot::parallel::KeepAwake::start();
@@ -310,6 +320,7 @@ pub fn measure(case: &str, threads: usize, steps: Option<u64>) -> Result<Measure
         peak_rss_reset: reset,
         stage_seconds: raw.stages,
         repeat_wall_seconds: vec![raw.wall],
+        clock_ghz,
     })
 }
 
@@ -386,6 +397,9 @@ pub fn row(m: &Measurement, base: Option<&Measurement>) -> String {
             hi
         );
     }
+    if let Some(c) = m.clock_ghz.iter().copied().reduce(f64::min) {
+        s += &format!(" clock {c:.2} GHz");
+    }
     s.truncate(s.trim_end().len());
     s.push('\n');
     s
@@ -408,11 +422,76 @@ pub fn cpu_model() -> String {
     }
 }
 
-/// The line printed above the table: the CPU, the threads available and the vector
-/// instructions the pair loops use. Figures compare only on the same machine.
+/// The clock of one core as a program sees it, GHz: the rate of a chain of dependent
+/// integer additions, one a cycle on every x86-64 core of the last twenty years, so the
+/// cycles per second the thread actually gets. The fastest of five slices of about 3 ms
+/// (about 15 ms in all). On a shared or virtual machine it falls below the nominal clock
+/// when the host runs the core slower or gives it to another guest part of the time; it
+/// does not see a neighbour on the core's other hyperthread (one addition a cycle leaves
+/// the core's other units free). `None` off x86-64.
+pub fn clock_probe() -> Option<f64> {
+    #[cfg(target_arch = "x86_64")]
+    {
+        const ITERS: u64 = 1 << 20;
+        const ADDS: u64 = 8;
+        let mut best = 0.0f64;
+        for _ in 0..5 {
+            let t = Instant::now();
+            let mut x: u64 = 0;
+            let mut n = ITERS;
+            // SAFETY: register arithmetic only (no memory, no stack).
+            unsafe {
+                std::arch::asm!(
+                    "2:",
+                    "add {x}, 1",
+                    "add {x}, 1",
+                    "add {x}, 1",
+                    "add {x}, 1",
+                    "add {x}, 1",
+                    "add {x}, 1",
+                    "add {x}, 1",
+                    "add {x}, 1",
+                    "dec {n}",
+                    "jnz 2b",
+                    x = inout(reg) x,
+                    n = inout(reg) n,
+                    options(nomem, nostack),
+                );
+            }
+            let dt = t.elapsed().as_secs_f64();
+            debug_assert_eq!((x, n), (ITERS * ADDS, 0));
+            if dt > 0.0 {
+                best = best.max((ITERS * ADDS) as f64 / dt / 1e9);
+            }
+        }
+        (best > 0.0).then_some(best)
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        None
+    }
+}
+
+/// The nominal clock Linux reports for the first CPU (`/proc/cpuinfo`: cpu MHz), MHz.
+pub fn nominal_mhz() -> Option<f64> {
+    let info = std::fs::read_to_string("/proc/cpuinfo").ok()?;
+    info.lines()
+        .find(|l| l.split(':').next().map(str::trim) == Some("cpu MHz"))
+        .and_then(|l| l.split_once(':'))
+        .and_then(|(_, v)| v.trim().parse().ok())
+}
+
+/// The line printed above the table: the CPU, the threads available, the vector
+/// instructions the pair loops use, and the clock probe against the nominal clock.
+/// Figures compare only on the same machine, and on a shared one only at the same clock.
 pub fn machine_line(available_threads: usize) -> String {
+    let clock = match (clock_probe(), nominal_mhz()) {
+        (Some(c), Some(n)) => format!("; clock probe {c:.2} GHz (nominal {:.2})", n / 1e3),
+        (Some(c), None) => format!("; clock probe {c:.2} GHz"),
+        _ => String::new(),
+    };
     format!(
-        "machine: {}, {available_threads} threads; pair loops on {} (HUGONIOT_SIMD narrows it)\n",
+        "machine: {}, {available_threads} threads; pair loops on {} (HUGONIOT_SIMD narrows it){clock}\n",
         cpu_model(),
         hugoniot::physics::isa::isa().name()
     )
@@ -425,11 +504,15 @@ pub fn json(runs: &[Measurement], available_threads: usize) -> serde_json::Value
         "available_threads": available_threads,
         "cpu": cpu_model(),
         "vector_instructions": hugoniot::physics::isa::isa().name(),
+        "nominal_mhz": nominal_mhz(),
         "stages": StageTimes::NAMES,
         "note": "memory_per_particle_bytes is the process's peak resident set (VmHWM) over \
                  the particle count: the peak was reset before each run where \
                  peak_rss_reset is true, else it is the peak of the whole process so far; \
-                 pair interactions = particle-steps x mean neighbours at the end",
+                 pair interactions = particle-steps x mean neighbours at the end; \
+                 clock_probe_ghz is the rate of a chain of dependent additions (one a \
+                 cycle) on each worker just before the run, the clock the run's threads \
+                 got",
         "runs": runs.iter().map(Measurement::to_json).collect::<Vec<_>>(),
     })
 }

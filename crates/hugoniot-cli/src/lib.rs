@@ -93,6 +93,11 @@ enum Command {
         /// Run this many steps of every case instead of its own length (for tests).
         #[arg(long, hide = true)]
         steps: Option<u64>,
+        /// Only probe the clock of every core at once (a chain of dependent additions, one
+        /// a cycle), print it in GHz and exit: to tell, beside another code's run, which
+        /// clock the machine gave it (bench/peers/run.sh does this before every timed run).
+        #[arg(long, conflicts_with_all = ["case", "json", "steps"])]
+        clock_only: bool,
     },
     /// List the built-in materials with their constants and sources.
     Materials,
@@ -165,7 +170,14 @@ pub fn run(args: Vec<OsString>) -> i32 {
             json,
             repeat,
             steps,
-        } => cmd_bench(threads, case.as_deref(), json.as_deref(), repeat, steps),
+            clock_only,
+        } => {
+            if clock_only {
+                cmd_clock(threads)
+            } else {
+                cmd_bench(threads, case.as_deref(), json.as_deref(), repeat, steps)
+            }
+        }
         Command::Materials => {
             print!(
                 "{}",
@@ -234,6 +246,41 @@ fn cmd_validate(full: bool, case: Option<&str>, out: &std::path::Path) -> i32 {
     } else {
         0
     }
+}
+
+/// `bench --clock-only`: the clock probe on `threads` workers (default: every core) at
+/// once, one figure per worker, slowest first.
+fn cmd_clock(threads: Option<usize>) -> i32 {
+    if threads == Some(0) {
+        eprintln!("error: --threads must be at least 1");
+        return 2;
+    }
+    let mut b = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        b = b.num_threads(n);
+    }
+    let pool = match b.build() {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: cannot start the threads: {e}");
+            return 4;
+        }
+    };
+    let mut ghz: Vec<f64> = pool
+        .broadcast(|_| bench::clock_probe())
+        .into_iter()
+        .flatten()
+        .collect();
+    if ghz.is_empty() {
+        eprintln!("error: the clock probe runs on x86-64 only");
+        return 2;
+    }
+    ghz.sort_by(f64::total_cmp);
+    let list: Vec<String> = ghz.iter().map(|g| format!("{g:.3}")).collect();
+    let nominal =
+        bench::nominal_mhz().map_or(String::new(), |n| format!(" (nominal {:.3})", n / 1e3));
+    println!("clock probe: {} GHz{nominal}", list.join(" "));
+    0
 }
 
 fn cmd_bench(
@@ -319,6 +366,10 @@ fn cmd_bench(
     println!(
         "B/part: the process's peak resident set (VmHWM, reset before each run where Linux \
          allows) over the particles"
+    );
+    println!(
+        "clock: the slowest worker's clock probe just before the run (dependent additions, \
+         one a cycle):\n  on a shared machine the same code runs slower at a lower clock"
     );
     if let Some(path) = json {
         let doc = bench::json(&runs, all);

@@ -1317,6 +1317,28 @@ fn bench_plate_1d_writes_json() {
         describe(&o)
     );
     let r = &runs[0];
+    // The clock probe: one figure per worker thread, taken just before the run, a clock
+    // a core can have (on x86-64; elsewhere none), and on the run's row and the machine
+    // line.
+    let clocks = r["clock_probe_ghz"]
+        .as_array()
+        .expect("clock_probe_ghz array");
+    if cfg!(target_arch = "x86_64") {
+        assert_eq!(clocks.len(), 1, "one probe per worker: {r}");
+        let ghz = clocks[0].as_f64().expect("a number");
+        assert!(ghz > 0.1 && ghz < 10.0, "clock probe {ghz} GHz: {r}");
+        let row = out.lines().find(|l| l.starts_with("plate-1d")).unwrap();
+        assert!(
+            row.ends_with(&format!("clock {ghz:.2} GHz")),
+            "no clock on the row: {row}"
+        );
+        assert!(
+            out.lines().next().unwrap().contains("clock probe"),
+            "no clock probe on the machine line:\n{out}"
+        );
+    } else {
+        assert!(clocks.is_empty(), "{r}");
+    }
     assert_eq!(r["case"], "plate-1d", "{r}");
     assert_eq!(r["dimension"].as_u64(), Some(1), "{r}");
     assert_eq!(r["threads"].as_u64(), Some(1), "{r}");
@@ -1405,7 +1427,7 @@ fn bench_unknown_case_is_refused_with_the_list() {
 }
 
 /// `bench --repeat 3`: every repetition's wall time is kept, and the figures reported are
-/// those of the fastest of them.
+/// those of the fastest of them. On 2 threads, so the clock is probed on both workers.
 #[test]
 fn bench_repeat_reports_the_fastest_run() {
     let dir = tempfile::tempdir().unwrap();
@@ -1415,7 +1437,7 @@ fn bench_repeat_reports_the_fastest_run() {
             "--case",
             "plate-1d",
             "--threads",
-            "1",
+            "2",
             "--steps",
             "2",
             "--repeat",
@@ -1449,6 +1471,39 @@ fn bench_repeat_reports_the_fastest_run() {
         .map(str::to_string)
         .unwrap_or_default();
     assert!(row.contains("fastest of 3"), "{}", describe(&o));
+    let clocks = r["clock_probe_ghz"].as_array().expect("clock_probe_ghz");
+    let want = if cfg!(target_arch = "x86_64") { 2 } else { 0 };
+    assert_eq!(clocks.len(), want, "a probe on each worker: {r}");
+}
+
+/// `bench --clock-only --threads 2`: one clock per worker, in GHz, and nothing else run;
+/// with a case it is refused.
+#[test]
+fn bench_clock_only_probes_every_worker() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = hugoniot(&["bench", "--clock-only", "--threads", "2"], dir.path());
+    if !cfg!(target_arch = "x86_64") {
+        assert_eq!(o.status.code(), Some(2), "{}", describe(&o));
+        return;
+    }
+    assert_eq!(o.status.code(), Some(0), "{}", describe(&o));
+    let out = text(&o.stdout);
+    let line = out
+        .lines()
+        .find_map(|l| l.strip_prefix("clock probe: "))
+        .unwrap_or_else(|| panic!("no clock line:\n{}", describe(&o)));
+    let (list, _) = line.split_once(" GHz").expect("GHz");
+    let ghz: Vec<f64> = list
+        .split_whitespace()
+        .map(|g| g.parse().unwrap())
+        .collect();
+    assert_eq!(ghz.len(), 2, "{line}");
+    assert!(ghz.iter().all(|&g| g > 0.1 && g < 10.0), "{line}");
+    assert!(ghz[0] <= ghz[1], "slowest first: {line}");
+    assert_eq!(out.lines().count(), 1, "only the clock:\n{out}");
+    let o = hugoniot(&["bench", "--clock-only", "--case", "plate-2d"], dir.path());
+    assert_ne!(o.status.code(), Some(0), "{}", describe(&o));
+    assert!(text(&o.stderr).contains("--case"), "{}", describe(&o));
 }
 
 /// The impact-3d scenario ships as an example (and so parses: `example` prints it as is).
