@@ -423,7 +423,7 @@ pub fn cpu_model() -> String {
 }
 
 /// The clock of one core as a program sees it, GHz: the rate of a chain of dependent
-/// integer additions, one a cycle on every x86-64 core of the last twenty years, so the
+/// integer additions, one a cycle on the x86-64 cores of the last two decades, so the
 /// cycles per second the thread actually gets. The fastest of five slices of about 3 ms
 /// (about 15 ms in all). On a shared or virtual machine it falls below the nominal clock
 /// when the host runs the core slower or gives it to another guest part of the time; it

@@ -96,7 +96,7 @@ enum Command {
         /// Only probe the clock of every core at once (a chain of dependent additions, one
         /// a cycle), print it in GHz and exit: to tell, beside another code's run, which
         /// clock the machine gave it (bench/peers/run.sh does this before every timed run).
-        #[arg(long, conflicts_with_all = ["case", "json", "steps"])]
+        #[arg(long, conflicts_with_all = ["case", "json", "steps", "repeat"])]
         clock_only: bool,
     },
     /// List the built-in materials with their constants and sources.
@@ -369,7 +369,9 @@ fn cmd_bench(
     );
     println!(
         "clock: the slowest worker's clock probe just before the run (dependent additions, \
-         one a cycle):\n  on a shared machine the same code runs slower at a lower clock"
+         one a cycle): a run\n  at a lower clock is slower for that reason; one slower at \
+         the same clock was slowed by\n  something the probe does not see (a neighbour on \
+         the core's other hyperthread, in the cache)"
     );
     if let Some(path) = json {
         let doc = bench::json(&runs, all);

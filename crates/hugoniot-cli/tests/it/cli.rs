@@ -1501,9 +1501,11 @@ fn bench_clock_only_probes_every_worker() {
     assert!(ghz.iter().all(|&g| g > 0.1 && g < 10.0), "{line}");
     assert!(ghz[0] <= ghz[1], "slowest first: {line}");
     assert_eq!(out.lines().count(), 1, "only the clock:\n{out}");
-    let o = hugoniot(&["bench", "--clock-only", "--case", "plate-2d"], dir.path());
-    assert_ne!(o.status.code(), Some(0), "{}", describe(&o));
-    assert!(text(&o.stderr).contains("--case"), "{}", describe(&o));
+    for (flag, value) in [("--case", "plate-2d"), ("--repeat", "3")] {
+        let o = hugoniot(&["bench", "--clock-only", flag, value], dir.path());
+        assert_ne!(o.status.code(), Some(0), "{}", describe(&o));
+        assert!(text(&o.stderr).contains(flag), "{}", describe(&o));
+    }
 }
 
 /// The impact-3d scenario ships as an example (and so parses: `example` prints it as is).
