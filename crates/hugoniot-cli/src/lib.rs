@@ -248,23 +248,32 @@ fn cmd_validate(full: bool, case: Option<&str>, out: &std::path::Path) -> i32 {
     }
 }
 
+/// A pool of `threads` workers (default: one per core), or the exit code after saying why
+/// not: 2 for `--threads 0`, 4 when the threads cannot be started.
+fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, i32> {
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        if n == 0 {
+            eprintln!("error: --threads must be at least 1");
+            return Err(2);
+        }
+        builder = builder.num_threads(n);
+    }
+    builder.build().map_err(|e| {
+        match threads {
+            Some(n) => eprintln!("error: cannot start {n} threads: {e}"),
+            None => eprintln!("error: cannot start the worker threads: {e}"),
+        }
+        4
+    })
+}
+
 /// `bench --clock-only`: the clock probe on `threads` workers (default: every core) at
 /// once, one figure per worker, slowest first.
 fn cmd_clock(threads: Option<usize>) -> i32 {
-    if threads == Some(0) {
-        eprintln!("error: --threads must be at least 1");
-        return 2;
-    }
-    let mut b = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = threads {
-        b = b.num_threads(n);
-    }
-    let pool = match b.build() {
+    let pool = match thread_pool(threads) {
         Ok(p) => p,
-        Err(e) => {
-            eprintln!("error: cannot start the threads: {e}");
-            return 4;
-        }
+        Err(code) => return code,
     };
     let mut ghz: Vec<f64> = pool
         .broadcast(|_| bench::clock_probe())
@@ -554,20 +563,9 @@ fn cmd_run(path: &std::path::Path, opts: RunOptions, threads: Option<usize>, qui
             return 2;
         }
     };
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = threads {
-        if n == 0 {
-            eprintln!("error: --threads must be at least 1");
-            return 2;
-        }
-        builder = builder.num_threads(n);
-    }
-    let pool = match builder.build() {
+    let pool = match thread_pool(threads) {
         Ok(p) => p,
-        Err(e) => {
-            eprintln!("error: cannot start {threads:?} threads: {e}");
-            return 4;
-        }
+        Err(code) => return code,
     };
     let show = !quiet && std::io::stderr().is_terminal();
     let bar = ProgressBar::with_draw_target(
