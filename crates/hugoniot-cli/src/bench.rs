@@ -409,12 +409,7 @@ pub fn row(m: &Measurement, base: Option<&Measurement>) -> String {
 /// which tell AMD's generations apart), or "unknown".
 pub fn cpu_model() -> String {
     let info = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
-    let field = |key: &str| {
-        info.lines()
-            .find(|l| l.split(':').next().map(str::trim) == Some(key))
-            .and_then(|l| l.split_once(':'))
-            .map(|(_, v)| v.trim().to_string())
-    };
+    let field = |key: &str| cpuinfo_field(&info, key).map(str::to_string);
     match (field("model name"), field("cpu family"), field("model")) {
         (Some(name), Some(fam), Some(model)) => format!("{name} (family {fam}, model {model})"),
         (Some(name), _, _) => name,
@@ -472,13 +467,18 @@ pub fn clock_probe() -> Option<f64> {
     }
 }
 
+/// The value of the first line `key : value` of `/proc/cpuinfo`'s text (the first CPU's).
+fn cpuinfo_field<'a>(info: &'a str, key: &str) -> Option<&'a str> {
+    info.lines()
+        .find(|l| l.split(':').next().map(str::trim) == Some(key))
+        .and_then(|l| l.split_once(':'))
+        .map(|(_, v)| v.trim())
+}
+
 /// The nominal clock Linux reports for the first CPU (`/proc/cpuinfo`: cpu MHz), MHz.
 pub fn nominal_mhz() -> Option<f64> {
     let info = std::fs::read_to_string("/proc/cpuinfo").ok()?;
-    info.lines()
-        .find(|l| l.split(':').next().map(str::trim) == Some("cpu MHz"))
-        .and_then(|l| l.split_once(':'))
-        .and_then(|(_, v)| v.trim().parse().ok())
+    cpuinfo_field(&info, "cpu MHz")?.parse().ok()
 }
 
 /// The line printed above the table: the CPU, the threads available, the vector
