@@ -89,11 +89,18 @@ pub fn kinematics<const D: usize>(
         } else {
             0.0
         };
+        // Only the sums this run reads (each is read, and written, only with its option).
         ln.sa = [[[0.0; W]; D]; D];
-        ln.sm = [[[0.0; W]; D]; D];
-        ln.ss = [0.0; W];
-        ln.sx = [[0.0; W]; D];
-        ln.sd = [0.0; W];
+        if gc {
+            ln.sm = [[[0.0; W]; D]; D];
+        }
+        if ws {
+            ln.ss = [0.0; W];
+            ln.sx = [[0.0; W]; D];
+        }
+        if dd {
+            ln.sd = [0.0; W];
+        }
         let own = Own {
             x: xi,
             v: vi,
@@ -425,7 +432,9 @@ fn kernel_lanes<const D: usize, const GC: bool, const WS: bool>(
         }
         (ln.ss, ln.sx) = (ss, sx);
     }
-    let (mut sa, mut sm) = (ln.sa, ln.sm);
+    let mut sa = ln.sa;
+    // Without the correction the sums of M are neither read nor copied.
+    let mut sm = if GC { ln.sm } else { [[[0.0; W]; D]; D] };
     for blk in (0..end).step_by(W) {
         for l in 0..W {
             let q = blk + l;
@@ -446,7 +455,10 @@ fn kernel_lanes<const D: usize, const GC: bool, const WS: bool>(
             }
         }
     }
-    (ln.sa, ln.sm) = (sa, sm);
+    ln.sa = sa;
+    if GC {
+        ln.sm = sm;
+    }
 }
 
 lane_dispatch! {

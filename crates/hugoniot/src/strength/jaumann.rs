@@ -7,39 +7,66 @@
 //! with edot = (L + L^T)/2, omega = (L - L^T)/2 and L^ab = d v^a / d x^b (1/s).
 //! Units: S and G in Pa, dt in s. Sign convention: tension positive, S deviatoric.
 
-use super::{from_mat, to_mat, StrainRate};
+use super::StrainRate;
 
 /// One explicit (forward Euler) Jaumann step of `s` over `dt` with shear modulus `g`.
-///
-/// The rotation terms S omega^T + omega S are symmetric and traceless for a symmetric S and
-/// an antisymmetric omega; the result is re-symmetrised (by the 6-component storage) and its
-/// trace is removed explicitly so round-off cannot build up a spherical part.
 pub fn jaumann_step(g: f64, rate: &StrainRate, dt: f64, s: &mut [f64; 6]) {
-    let sm = to_mat(s);
-    let e = &rate.edot;
-    let w = &rate.omega;
-    let tr = (e[0][0] + e[1][1] + e[2][2]) / 3.0;
-    let mut ds = [[0.0; 3]; 3];
-    for a in 0..3 {
-        for b in 0..3 {
-            let mut v = 2.0 * g * (e[a][b] - if a == b { tr } else { 0.0 });
-            for c in 0..3 {
-                v += sm[a][c] * w[b][c] + w[a][c] * sm[c][b];
-            }
-            ds[a][b] = v;
-        }
+    let (e, w) = (&rate.edot, &rate.omega);
+    let edot = [e[0][0], e[1][1], e[2][2], e[0][1], e[1][2], e[2][0]];
+    step(g, &edot, &[w[0][1], w[1][2], w[2][0]], dt, s);
+}
+
+/// `jaumann_step` with the strain rate and spin of the velocity gradient `l`
+/// (`l[a][b] = d v^a / d x^b`), the form the time step calls.
+#[inline]
+pub fn jaumann_step_grad(g: f64, l: &[[f64; 3]; 3], dt: f64, s: &mut [f64; 6]) {
+    let edot = [
+        l[0][0],
+        l[1][1],
+        l[2][2],
+        0.5 * (l[0][1] + l[1][0]),
+        0.5 * (l[1][2] + l[2][1]),
+        0.5 * (l[2][0] + l[0][2]),
+    ];
+    let spin = [
+        0.5 * (l[0][1] - l[1][0]),
+        0.5 * (l[1][2] - l[2][1]),
+        0.5 * (l[2][0] - l[0][2]),
+    ];
+    step(g, &edot, &spin, dt, s);
+}
+
+/// The step on the six independent components of S and edot, [xx, yy, zz, xy, yz, zx],
+/// and the three of the spin, [omega_xy, omega_yz, omega_zx].
+///
+/// The rotation term omega S - S omega is Q + Q^T with Q = omega S (S omega = -Q^T for a
+/// symmetric S and an antisymmetric omega): symmetric and traceless, so only its six
+/// independent components are formed, term by term (a third of the products of the 3 x 3
+/// form). The trace of the result is removed explicitly so that round-off cannot build up
+/// a spherical part.
+#[inline]
+fn step(g: f64, e: &[f64; 6], w: &[f64; 3], dt: f64, s: &mut [f64; 6]) {
+    let [s00, s11, s22, s01, s12, s20] = *s;
+    let [w01, w12, w20] = *w;
+    let rot = [
+        2.0 * (w01 * s01 - w20 * s20),
+        2.0 * (w12 * s12 - w01 * s01),
+        2.0 * (w20 * s20 - w12 * s12),
+        w01 * (s11 - s00) + w12 * s20 - w20 * s12,
+        w12 * (s22 - s11) + w20 * s01 - w01 * s20,
+        w20 * (s00 - s22) + w01 * s12 - w12 * s01,
+    ];
+    // A third as a product (a division is a dozen cycles on the particle's critical path).
+    const THIRD: f64 = 1.0 / 3.0;
+    let tr = (e[0] + e[1] + e[2]) * THIRD;
+    let g2 = 2.0 * g;
+    let mut n = [0.0; 6];
+    for c in 0..6 {
+        let dev = if c < 3 { e[c] - tr } else { e[c] };
+        n[c] = s[c] + dt * (g2 * dev + rot[c]);
     }
-    let mut new = sm;
-    for a in 0..3 {
-        for b in 0..3 {
-            new[a][b] += dt * ds[a][b];
-        }
-    }
-    *s = from_mat(&new);
-    let t = (s[0] + s[1] + s[2]) / 3.0;
-    s[0] -= t;
-    s[1] -= t;
-    s[2] -= t;
+    let t = (n[0] + n[1] + n[2]) * THIRD;
+    *s = [n[0] - t, n[1] - t, n[2] - t, n[3], n[4], n[5]];
 }
 
 #[cfg(test)]
@@ -102,6 +129,66 @@ mod tests {
         let th = w * dt * n as f64;
         assert!((s[0] - sv * (2.0 * th).cos()).abs() < 1e-3 * sv);
         assert!((s[3] - sv * (2.0 * th).sin()).abs() < 1e-3 * sv);
+    }
+
+    /// The 3 x 3 form of the step, dS^ab/dt = 2G dev(edot)^ab + S^ac omega^bc +
+    /// omega^ac S^cb summed over c, then symmetrised: the oracle of the six-component form.
+    fn matrix_step(g: f64, rate: &StrainRate, dt: f64, s: &mut [f64; 6]) {
+        let sm = crate::strength::to_mat(s);
+        let (e, w) = (&rate.edot, &rate.omega);
+        let tr = (e[0][0] + e[1][1] + e[2][2]) / 3.0;
+        let mut new = sm;
+        for a in 0..3 {
+            for b in 0..3 {
+                let mut v = 2.0 * g * (e[a][b] - if a == b { tr } else { 0.0 });
+                for c in 0..3 {
+                    v += sm[a][c] * w[b][c] + w[a][c] * sm[c][b];
+                }
+                new[a][b] += dt * v;
+            }
+        }
+        *s = crate::strength::from_mat(&new);
+        let t = (s[0] + s[1] + s[2]) / 3.0;
+        for v in &mut s[..3] {
+            *v -= t;
+        }
+    }
+
+    #[test]
+    fn six_components_match_the_matrix_form() {
+        // Pseudo-random velocity gradients and deviatoric states: the six-component step
+        // and the 3 x 3 one agree to round-off, from the gradient and from the split rates.
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for _ in 0..1000 {
+            let l: [[f64; 3]; 3] = std::array::from_fn(|_| std::array::from_fn(|_| 1e5 * next()));
+            let mut s0: [f64; 6] = std::array::from_fn(|_| 1e8 * next());
+            let t = (s0[0] + s0[1] + s0[2]) / 3.0;
+            for v in &mut s0[..3] {
+                *v -= t;
+            }
+            let (g, dt) = (3e10, 1e-8 * (1.5 + next()));
+            let mut want = s0;
+            matrix_step(g, &split(&l), dt, &mut want);
+            let scale = want.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let mut from_grad = s0;
+            jaumann_step_grad(g, &l, dt, &mut from_grad);
+            let mut from_rate = s0;
+            jaumann_step(g, &split(&l), dt, &mut from_rate);
+            for c in 0..6 {
+                assert!(
+                    (from_grad[c] - want[c]).abs() <= 1e-14 * scale,
+                    "{from_grad:?} {want:?}"
+                );
+                assert_eq!(from_grad[c], from_rate[c], "component {c}");
+            }
+            assert!((from_grad[0] + from_grad[1] + from_grad[2]).abs() <= 1e-15 * scale);
+        }
     }
 
     /// Invariants of a deviatoric tensor: J2 = S:S/2 and J3 = det S.
