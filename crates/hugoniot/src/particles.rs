@@ -165,9 +165,13 @@ pub fn rotate_sym6<const D: usize>(s: &[f64; 6], r: &[[f64; D]; D]) -> [f64; 6] 
     ]
 }
 
+/// S:S of a symmetric tensor stored as [xx, yy, zz, xy, yz, zx].
+#[inline]
+pub fn double_dot(s: &[f64; 6]) -> f64 {
+    s[0] * s[0] + s[1] * s[1] + s[2] * s[2] + 2.0 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5])
+}
+
 /// Von Mises equivalent stress sqrt(3/2 S:S) of a deviatoric tensor [xx, yy, zz, xy, yz, zx].
 pub fn von_mises(s: &[f64; 6]) -> f64 {
-    let ss =
-        s[0] * s[0] + s[1] * s[1] + s[2] * s[2] + 2.0 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5]);
-    (1.5 * ss).sqrt()
+    (1.5 * double_dot(s)).sqrt()
 }

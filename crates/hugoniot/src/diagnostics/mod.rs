@@ -48,11 +48,7 @@ pub fn energies<const D: usize>(p: &Particles<D>, materials: &[Material]) -> Ene
                 el += volumetric_elastic_energy(mat, p.mass[i], p.rho[i]);
                 let g = mat.strength.shear_modulus();
                 if g > 0.0 {
-                    let s = &p.stress_dev[i];
-                    let ss = s[0] * s[0]
-                        + s[1] * s[1]
-                        + s[2] * s[2]
-                        + 2.0 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5]);
+                    let ss = crate::particles::double_dot(&p.stress_dev[i]);
                     el += p.mass[i] / p.rho[i] * ss / (4.0 * g);
                 }
             }

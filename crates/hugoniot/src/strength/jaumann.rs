@@ -7,19 +7,11 @@
 //! with edot = (L + L^T)/2, omega = (L - L^T)/2 and L^ab = d v^a / d x^b (1/s).
 //! Units: S and G in Pa, dt in s. Sign convention: tension positive, S deviatoric.
 
-use super::StrainRate;
-
-/// One explicit (forward Euler) Jaumann step of `s` over `dt` with shear modulus `g`.
-pub fn jaumann_step(g: f64, rate: &StrainRate, dt: f64, s: &mut [f64; 6]) {
-    let (e, w) = (&rate.edot, &rate.omega);
-    let edot = [e[0][0], e[1][1], e[2][2], e[0][1], e[1][2], e[2][0]];
-    step(g, &edot, &[w[0][1], w[1][2], w[2][0]], dt, s);
-}
-
-/// `jaumann_step` with the strain rate and spin of the velocity gradient `l`
-/// (`l[a][b] = d v^a / d x^b`), the form the time step calls.
+/// One explicit (forward Euler) Jaumann step of `s` over `dt` with shear modulus `g`, from
+/// the velocity gradient `l` (`l[a][b] = d v^a / d x^b`): its strain rate and spin, each
+/// by its independent components.
 #[inline]
-pub fn jaumann_step_grad(g: f64, l: &[[f64; 3]; 3], dt: f64, s: &mut [f64; 6]) {
+pub fn jaumann_step(g: f64, l: &[[f64; 3]; 3], dt: f64, s: &mut [f64; 6]) {
     let edot = [
         l[0][0],
         l[1][1],
@@ -71,7 +63,7 @@ fn step(g: f64, e: &[f64; 6], w: &[f64; 3], dt: f64, s: &mut [f64; 6]) {
 
 #[cfg(test)]
 mod tests {
-    use super::super::{split, von_mises};
+    use super::super::{split, von_mises, StrainRate};
     use super::*;
 
     #[test]
@@ -81,11 +73,10 @@ mod tests {
         let dt = 1.0e-9;
         let mut grad_v = [[0.0; 3]; 3];
         grad_v[0][0] = -edot;
-        let rate = split(&grad_v);
         let mut s = [0.0; 6];
         let steps = 1000;
         for _ in 0..steps {
-            jaumann_step(g, &rate, dt, &mut s);
+            jaumann_step(g, &grad_v, dt, &mut s);
         }
         let eps = edot * dt * steps as f64;
         let tol = 1e-9 * g * eps;
@@ -110,7 +101,7 @@ mod tests {
         assert_eq!(rate.edot, [[0.0; 3]; 3]);
         let mut s = [sv, -sv, 0.0, 0.0, 0.0, 0.0];
         let vm0 = von_mises(&s);
-        jaumann_step(1.0e10, &rate, dt, &mut s);
+        jaumann_step(1.0e10, &grad_v, dt, &mut s);
         // R S R^T with angle theta = w dt: S_xy = 2 s sin(theta) cos(theta) ~ 2 s theta.
         let theta = w * dt;
         assert!((s[3] - 2.0 * sv * theta).abs() < 1e-12 * sv, "{s:?}");
@@ -124,7 +115,7 @@ mod tests {
         let mut s = [sv, -sv, 0.0, 0.0, 0.0, 0.0];
         let n = 1000;
         for _ in 0..n {
-            jaumann_step(1.0e10, &rate, dt, &mut s);
+            jaumann_step(1.0e10, &grad_v, dt, &mut s);
         }
         let th = w * dt * n as f64;
         assert!((s[0] - sv * (2.0 * th).cos()).abs() < 1e-3 * sv);
@@ -157,7 +148,7 @@ mod tests {
     #[test]
     fn six_components_match_the_matrix_form() {
         // Pseudo-random velocity gradients and deviatoric states: the six-component step
-        // and the 3 x 3 one agree to round-off, from the gradient and from the split rates.
+        // and the 3 x 3 one agree to round-off.
         let mut seed = 0x2545_f491_4f6c_dd1du64;
         let mut next = || {
             seed ^= seed << 13;
@@ -177,15 +168,12 @@ mod tests {
             matrix_step(g, &split(&l), dt, &mut want);
             let scale = want.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             let mut from_grad = s0;
-            jaumann_step_grad(g, &l, dt, &mut from_grad);
-            let mut from_rate = s0;
-            jaumann_step(g, &split(&l), dt, &mut from_rate);
+            jaumann_step(g, &l, dt, &mut from_grad);
             for c in 0..6 {
                 assert!(
                     (from_grad[c] - want[c]).abs() <= 1e-14 * scale,
                     "{from_grad:?} {want:?}"
                 );
-                assert_eq!(from_grad[c], from_rate[c], "component {c}");
             }
             assert!((from_grad[0] + from_grad[1] + from_grad[2]).abs() <= 1e-15 * scale);
         }
@@ -210,14 +198,13 @@ mod tests {
         let (j2, j3) = invariants(&s0);
         let w = [0.3, -0.5, 0.8]; // angular velocity, rad/s
         let spin = [[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]];
-        let rate = split(&spin);
         let turn = std::f64::consts::FRAC_PI_2 / (w.iter().map(|v| v * v).sum::<f64>()).sqrt();
         let errors: Vec<(f64, f64)> = [20_000, 200_000]
             .iter()
             .map(|&n| {
                 let mut s = s0;
                 for _ in 0..n {
-                    jaumann_step(27.6e9, &rate, turn / n as f64, &mut s);
+                    jaumann_step(27.6e9, &spin, turn / n as f64, &mut s);
                 }
                 assert!((s[0] - s0[0]).abs() > 1e7, "the state did not rotate");
                 let (k2, k3) = invariants(&s);
@@ -239,12 +226,11 @@ mod tests {
         let g = 1.0e9;
         let gamma_dot = 1.0e4;
         let grad = [[0.0, gamma_dot, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]];
-        let rate = split(&grad);
         let mut s = [0.0; 6];
         let t_end = 2.0 / gamma_dot; // gamma = 2
         let n = 200_000;
         for _ in 0..n {
-            jaumann_step(g, &rate, t_end / n as f64, &mut s);
+            jaumann_step(g, &grad, t_end / n as f64, &mut s);
         }
         let gamma: f64 = 2.0;
         let (sxy, sxx) = (g * gamma.sin(), g * (1.0 - gamma.cos()));

@@ -167,7 +167,7 @@ pub fn update(
         return;
     }
     let g = shear_modulus(model);
-    jaumann::jaumann_step_grad(g, grad_v, dt, &mut state.stress_dev);
+    jaumann::jaumann_step(g, grad_v, dt, &mut state.stress_dev);
     let (deps, flow) = match model {
         Strength::None | Strength::Elastic { .. } => return,
         Strength::ElasticPerfectlyPlastic { .. } | Strength::JohnsonCook { .. } => {

@@ -4,20 +4,16 @@
 //! S <- S Y / sigma_eq and the equivalent plastic strain grows by (sigma_eq - Y)/(3G).
 //! Units: Pa for S, Y, G; the plastic strain is dimensionless.
 
-/// S:S for S stored as [xx, yy, zz, xy, yz, zx].
-#[inline]
-fn ddot(s: &[f64; 6]) -> f64 {
-    s[0] * s[0] + s[1] * s[1] + s[2] * s[2] + 2.0 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5])
-}
+use crate::particles::double_dot;
 
 /// Returns `s` to the yield surface of radius `y` (Pa) and gives the equivalent plastic
 /// strain increment (sigma_eq - Y)/(3G), zero when the trial state is elastic.
 /// A non-positive `y` (e.g. at melt) zeroes `s`.
 pub fn radial_return(s: &mut [f64; 6], y: f64, g: f64) -> f64 {
     let y = y.max(0.0);
-    // The elastic test on sigma_eq^2 = 3/2 S:S, before the square root: most particles of
-    // a run are elastic at most steps, and the root would sit on their critical path.
-    let q = 1.5 * ddot(s);
+    // The elastic test on sigma_eq^2 = 3/2 S:S, before the square root: an elastic
+    // particle then does not wait for the root.
+    let q = 1.5 * double_dot(s);
     if q <= y * y {
         return 0.0;
     }
