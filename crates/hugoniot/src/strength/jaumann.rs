@@ -12,14 +12,8 @@
 /// by its independent components.
 #[inline]
 pub fn jaumann_step(g: f64, l: &[[f64; 3]; 3], dt: f64, s: &mut [f64; 6]) {
-    let edot = [
-        l[0][0],
-        l[1][1],
-        l[2][2],
-        0.5 * (l[0][1] + l[1][0]),
-        0.5 * (l[1][2] + l[2][1]),
-        0.5 * (l[2][0] + l[0][2]),
-    ];
+    // The symmetric part, [xx, yy, zz, xy, yz, zx].
+    let edot = super::from_mat(l);
     let spin = [
         0.5 * (l[0][1] - l[1][0]),
         0.5 * (l[1][2] - l[2][1]),
