@@ -26,7 +26,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 /// Bumped whenever the payload's layout changes.
-pub const FORMAT_VERSION: u32 = 3;
+pub const FORMAT_VERSION: u32 = 4;
 const MAGIC: &[u8; 16] = b"HUGONIOT-CKPT\0\0\0";
 /// How many checkpoints a run keeps.
 pub const KEEP: usize = 2;
@@ -51,6 +51,10 @@ pub trait Codec {
     }
     fn usize(&mut self, v: &mut usize) {
         self.len(v);
+    }
+    /// Whether this codec reads a checkpoint into the state (else it writes one).
+    fn reading(&self) -> bool {
+        false
     }
 }
 
@@ -117,6 +121,9 @@ impl<'a> Decoder<'a> {
 }
 
 impl Codec for Decoder<'_> {
+    fn reading(&self) -> bool {
+        true
+    }
     fn val<T: Pod>(&mut self, v: &mut T) {
         if let Some(b) = self.take(std::mem::size_of::<T>()) {
             *v = bytemuck::pod_read_unaligned(b);

@@ -167,13 +167,15 @@ impl<const D: usize> Simulation<D> {
 
     /// Write or read the whole evolving state (checkpoints). What is not listed is either
     /// fixed by the scenario (materials, walls, parameters) or rebuilt at every evaluation
-    /// (ghosts, neighbour lists, the saved strength and half-step values).
+    /// (ghosts, the saved strength and half-step values). Of the neighbour lists only their
+    /// reference is kept, from which the next evaluation finds the same lists again.
     pub fn transfer(&mut self, c: &mut impl crate::checkpoint::Codec) {
         c.val(&mut self.time);
         c.val(&mut self.steps);
         c.val(&mut self.dt_stable);
         self.particles.transfer(c);
         self.rates.transfer(c);
+        self.neighbors.transfer(c);
         c.vec(&mut self.density_scale);
         c.val(&mut self.sound_speed_floor_hits);
         let mut n = self.wall_samples.len();
@@ -728,7 +730,8 @@ impl<const D: usize> Simulation<D> {
         if self.is_empty() {
             0.0
         } else {
-            self.neighbors.total_pairs() as f64 / self.len() as f64
+            let p = &self.particles;
+            self.neighbors.pairs_within(&p.x, &p.h) as f64 / self.len() as f64
         }
     }
 }

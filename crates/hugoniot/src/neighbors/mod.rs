@@ -349,49 +349,76 @@ pub struct NeighborList {
     n: usize,
     /// The candidate lists `update` filters, when it keeps a skin.
     skin: Option<Box<Skin>>,
-    /// Updates, and those that searched the cells (statistics).
+    /// Updates, those that searched the cells, and those that filtered a skin's
+    /// candidates (statistics; an update with a skin that did neither kept its lists).
     updates: u64,
     searches: u64,
+    filters: u64,
 }
 
-/// A Verlet skin: candidate lists of the pairs within the support plus `delta`, at the
-/// positions and h of their build. While every particle has moved, relative to every other,
-/// by less than what `delta` leaves after the growth of h, each neighbour list is among its
-/// candidates, and a step only filters them.
+/// A Verlet skin, in two layers. The candidates: the pairs within the support plus
+/// `delta`, at the positions and h of their search (`x_ref`, `h_ref`). The lists: the
+/// candidates within the support plus `inner` (a quarter of the skin), at the positions
+/// and h of their filter (`x_in`, `h_in`). While every particle has moved, relative to
+/// every other, by less than what `inner` leaves after the growth of h, the lists still
+/// hold every pair within the support and serve as they are; when they do not, and the
+/// candidates still hold every pair within the support plus `inner`, the lists are
+/// filtered from them again; else the candidates are searched again.
+///
+/// A pair of the lists beyond the support adds exactly nothing to any sum of the passes
+/// (every kernel and its gradient are 0 there, and the viscosity's largest mu leaves it
+/// out), so the lists' extra pairs do not change the physics; they do change where each
+/// pair falls among the lanes of the fixed-order sums, so the bits depend on the
+/// reference: a checkpoint keeps it (`transfer`).
 #[derive(Debug, Clone, Default)]
 struct Skin {
     /// The candidates, each particle's sorted by index.
     lists: NeighborList,
-    /// Positions (D per particle) and h at the build.
+    /// Positions (D per particle) and h at the search.
     x_ref: Vec<f64>,
     h_ref: Vec<f64>,
     delta: f64,
+    /// Positions and h at the lists' filter, and the lists' margin beyond the support
+    /// (0: the lists are exact, and are filtered at every update).
+    x_in: Vec<f64>,
+    h_in: Vec<f64>,
+    inner: f64,
 }
 
-impl Skin {
-    /// Whether the candidates still hold every neighbour pair of (x, h): a pair now within
-    /// SUPPORT h_ij was, at the build, within SUPPORT h_ij_ref + SUPPORT dh + |dx_i - dx_j|,
-    /// with dh the largest growth of an h and |dx_i - dx_j| at most the diagonal of the box
-    /// that bounds every displacement (a body moving as a whole costs nothing).
-    fn covers<const D: usize>(&self, x: &[[f64; D]], h: &[f64]) -> bool {
-        if self.h_ref.len() != h.len() || self.x_ref.len() != D * x.len() {
-            return false;
-        }
-        let moved = crate::math::spread(
-            x.par_iter()
-                .zip(self.x_ref.par_chunks(D))
-                .with_min_len(crate::parallel::LIGHT)
-                .map(|(p, r)| -> [f64; D] { std::array::from_fn(|k| p[k] - r[k]) }),
-        );
-        let grow = h
-            .par_iter()
-            .zip(self.h_ref.par_iter())
-            .with_min_len(crate::parallel::LIGHT)
-            .map(|(&h, &r)| h - r)
-            .reduce(|| 0.0, f64::max);
-        // (A NaN position is skipped here; `check_state` stops the run after the step.)
-        moved + SUPPORT * grow <= self.delta
+/// The share of the skin that the lists keep beyond the support (see `Skin`). The lists
+/// hold about (1 + skin / 4)^D times the pairs of the exact ones: with the default skin of
+/// 0.1, 5% more in 2D and 8% in 3D.
+const INNER: f64 = 0.25;
+
+/// Whether pairs within the support at (x, h) were all within the support plus `room` at
+/// (x_ref, h_ref): a pair now within SUPPORT h_ij was there within
+/// SUPPORT h_ij_ref + SUPPORT dh + |dx_i - dx_j|, with dh the largest growth of an h and
+/// |dx_i - dx_j| at most the diagonal of the box that bounds every displacement (a body
+/// moving as a whole costs nothing).
+fn covered<const D: usize>(
+    x: &[[f64; D]],
+    h: &[f64],
+    x_ref: &[f64],
+    h_ref: &[f64],
+    room: f64,
+) -> bool {
+    if h_ref.len() != h.len() || x_ref.len() != D * x.len() {
+        return false;
     }
+    let moved = crate::math::spread(
+        x.par_iter()
+            .zip(x_ref.par_chunks(D))
+            .with_min_len(crate::parallel::LIGHT)
+            .map(|(p, r)| -> [f64; D] { std::array::from_fn(|k| p[k] - r[k]) }),
+    );
+    let grow = h
+        .par_iter()
+        .zip(h_ref.par_iter())
+        .with_min_len(crate::parallel::LIGHT)
+        .map(|(&h, &r)| h - r)
+        .reduce(|| 0.0, f64::max);
+    // (A NaN position is skipped here; `check_state` stops the run after the step.)
+    moved + SUPPORT * grow <= room
 }
 
 /// Two lists are equal when every particle has the same neighbours in the same order (the
@@ -416,6 +443,12 @@ impl NeighborList {
         (self.updates, self.searches)
     }
 
+    /// How many updates filtered a skin's candidates into new lists (the others with a
+    /// skin kept the lists they had, or searched them anew after a resume).
+    pub fn filter_count(&self) -> u64 {
+        self.filters
+    }
+
     /// Number of particles with a list.
     pub fn len(&self) -> usize {
         self.n
@@ -427,6 +460,28 @@ impl NeighborList {
 
     pub fn total_pairs(&self) -> usize {
         self.blocks.iter().map(|b| b.len()).sum()
+    }
+
+    /// The entries of the lists within the support at (x, h): the neighbour pairs, where
+    /// `total_pairs` also counts the pairs a skin's lists keep beyond it (see `update`).
+    /// An entry past `x` (a ghost of the last evaluation, since removed) counts: with
+    /// ghosts the lists are exact.
+    pub fn pairs_within<const D: usize>(&self, x: &[[f64; D]], h: &[f64]) -> usize {
+        (0..self.n.min(x.len()).min(h.len()))
+            .into_par_iter()
+            .map(|i| {
+                self.of(i)
+                    .iter()
+                    .filter(|&&j| {
+                        let j = j as usize;
+                        j >= x.len().min(h.len()) || {
+                            let s = SUPPORT * 0.5 * (h[i] + h[j]);
+                            dist2(&x[i], &x[j]) < s * s
+                        }
+                    })
+                    .count()
+            })
+            .sum()
     }
 
     /// Build the lists for the first `n_query` particles of `x` (owned particles; the rest,
@@ -558,17 +613,21 @@ impl NeighborList {
         );
     }
 
-    /// The lists of `rebuild`, through a Verlet skin of `skin` times the largest support:
-    /// the pairs of the first `n_query` particles within the support plus that skin
-    /// (candidates) are searched again only when those particles have moved (or their h
-    /// grown) by more than the skin allows since the last search; a step otherwise filters
-    /// the candidates. The ghosts (the positions after `n_query`) are new at every
-    /// evaluation: they are searched each time, and follow the particles in each list.
-    /// With `skin` = 0, exactly `rebuild`. Returns whether the candidates were searched.
+    /// The lists of `rebuild`, or more, through a Verlet skin of `skin` times the largest
+    /// support (see `Skin`): the pairs of the first `n_query` particles within the support
+    /// plus that skin (candidates) are searched again only when those particles have moved
+    /// (or their h grown) by more than the skin allows since the last search; the lists are
+    /// filtered from the candidates, and without ghosts they keep the pairs within a
+    /// quarter of the skin beyond the support, and serve until the particles have moved by
+    /// that much. The ghosts (the positions after `n_query`) are new at every evaluation:
+    /// with ghosts the lists are exact, filtered each time, and the ghosts follow the
+    /// particles in each list. With `skin` = 0, exactly `rebuild`. Returns whether the
+    /// candidates were searched.
     ///
-    /// The lists do not depend on when the candidates were found, nor on the skin (the
-    /// particles in index order, then the ghosts in the order of their own cell list), so a
-    /// run resumed from a checkpoint, which keeps no candidates, gets the same lists.
+    /// The lists do not depend on when the candidates were found (the particles in index
+    /// order, then the ghosts in the order of their own cell list; without ghosts, those
+    /// within the support plus the margin at the lists' reference), so a run resumed from a
+    /// checkpoint, which keeps the reference but no candidates, gets the same lists.
     pub fn update<const D: usize>(
         &mut self,
         x: &[[f64; D]],
@@ -578,8 +637,12 @@ impl NeighborList {
     ) -> bool {
         self.updates += 1;
         if skin.is_nan() || skin <= 0.0 {
-            // Candidates found earlier stay: they may serve again when the skin does.
-            let kept = self.skin.take();
+            // Candidates found earlier stay: they may serve again when the skin does; the
+            // lists are new (exact).
+            let mut kept = self.skin.take();
+            if let Some(k) = kept.as_mut() {
+                k.inner = 0.0;
+            }
             self.rebuild(x, h, n_query);
             self.skin = kept;
             self.searches += 1;
@@ -587,10 +650,35 @@ impl NeighborList {
         }
         let (xr, hr) = (&x[..n_query], &h[..n_query]);
         let mut sk = self.skin.take().unwrap_or_default();
-        let searched = !(sk.lists.n == n_query && sk.covers(xr, hr));
+        let no_ghosts = x.len() == n_query;
+        if no_ghosts && sk.inner > 0.0 && covered(xr, hr, &sk.x_in, &sk.h_in, sk.inner) {
+            if self.n != n_query {
+                // Resumed from a checkpoint: the lists of the reference, found again (every
+                // pair within the support plus the margin there, in index order: the lists
+                // the filter gave).
+                let at: Vec<[f64; D]> = sk
+                    .x_in
+                    .chunks_exact(D)
+                    .map(|c| std::array::from_fn(|k| c[k]))
+                    .collect();
+                self.rebuild_with(&at, &sk.h_in, n_query, sk.inner);
+                self.sort_each();
+                self.searches += 1;
+            }
+            self.skin = Some(sk);
+            return false;
+        }
+        let h_max = hr.iter().cloned().fold(0.0f64, f64::max);
+        let inner = if no_ghosts {
+            INNER * skin * SUPPORT * h_max
+        } else {
+            0.0
+        };
+        // The candidates must hold every pair within the support plus the lists' margin.
+        let searched =
+            !(sk.lists.n == n_query && covered(xr, hr, &sk.x_ref, &sk.h_ref, sk.delta - inner));
         if searched {
             self.searches += 1;
-            let h_max = hr.iter().cloned().fold(0.0f64, f64::max);
             sk.delta = skin * SUPPORT * h_max;
             sk.lists.rebuild_with(xr, hr, n_query, sk.delta);
             sk.lists.sort_each();
@@ -600,9 +688,33 @@ impl NeighborList {
             sk.h_ref.extend_from_slice(hr);
         }
         let ghosts = Ghosts::new(x, h, n_query);
-        self.filter(&sk.lists, x, h, ghosts.as_ref());
+        self.filter(&sk.lists, x, h, ghosts.as_ref(), inner);
+        self.filters += 1;
+        sk.inner = inner;
+        sk.x_in.clear();
+        sk.h_in.clear();
+        if inner > 0.0 {
+            sk.x_in.extend(xr.iter().flatten());
+            sk.h_in.extend_from_slice(hr);
+        }
         self.skin = Some(sk);
         searched
+    }
+
+    /// Write or read the lists' reference (checkpoints; see `Skin`): the positions and h
+    /// at the lists' filter and their margin, or nothing (a margin of 0) when the lists
+    /// are exact. Read, the next `update` finds the same lists again from it.
+    pub fn transfer(&mut self, c: &mut impl crate::checkpoint::Codec) {
+        let sk = self.skin.get_or_insert_with(Default::default);
+        c.val(&mut sk.inner);
+        c.vec(&mut sk.x_in);
+        c.vec(&mut sk.h_in);
+        if c.reading() {
+            // The lists held are not those of the reference (they are the initial state's,
+            // say); the candidates neither.
+            self.n = 0;
+            sk.lists = NeighborList::default();
+        }
     }
 
     /// Sort every particle's list by index.
@@ -617,15 +729,17 @@ impl NeighborList {
             });
     }
 
-    /// These lists: the pairs of `candidates` within the support, in the candidates' order,
-    /// then those with the ghosts. `candidates` are a search over the first `candidates.n`
-    /// particles of x (`rebuild_with`), so they index only those.
+    /// These lists: the pairs of `candidates` within the support plus `delta`, in the
+    /// candidates' order, then those with the ghosts (within the support). `candidates` are
+    /// a search over the first `candidates.n` particles of x (`rebuild_with`), so they
+    /// index only those.
     fn filter<const D: usize>(
         &mut self,
         candidates: &NeighborList,
         x: &[[f64; D]],
         h: &[f64],
         ghosts: Option<&Ghosts<D>>,
+        delta: f64,
     ) {
         self.n = candidates.n;
         // The packed picks gather with i32 offsets (D per particle) and read unchecked:
@@ -649,8 +763,8 @@ impl NeighborList {
                     // candidates.n <= x.len(), h.len(), and D x.len() < 2^31.
                     unsafe {
                         match packed {
-                            Pick::Avx512 => pick::near::<D>(&x[i], h[i], x, h, cand, idx),
-                            _ => pick_avx2::near::<D>(&x[i], h[i], x, h, cand, idx),
+                            Pick::Avx512 => pick::near::<D>(&x[i], h[i], delta, x, h, cand, idx),
+                            _ => pick_avx2::near::<D>(&x[i], h[i], delta, x, h, cand, idx),
                         }
                     };
                     if let Some(g) = ghosts {
@@ -659,7 +773,7 @@ impl NeighborList {
                     return;
                 }
                 keep.resize(cand.len(), 0);
-                near_isa::<D>(&x[i], h[i], x, h, cand, keep);
+                near_isa::<D>(&x[i], h[i], delta, x, h, cand, keep);
                 let mut end = idx.len();
                 idx.resize(end + cand.len(), 0);
                 for (&j, &k) in cand.iter().zip(keep.iter()) {
@@ -689,6 +803,7 @@ impl NeighborList {
             skin: None,
             updates: 0,
             searches: 0,
+            filters: 0,
         };
         for (b, chunk) in lists.chunks(block).enumerate() {
             for l in chunk {
@@ -894,12 +1009,14 @@ impl<const D: usize> Ghosts<D> {
     }
 }
 
-/// keep[k] = 1 where candidate cand[k] (< x.len(), h.len()) is within the support of the
-/// particle at xi with h hi, else 0: the test of `mask`, term by term, on gathered positions.
+/// keep[k] = 1 where candidate cand[k] (< x.len(), h.len()) is within the support, plus
+/// delta, of the particle at xi with h hi, else 0: the test of `mask`, term by term, on
+/// gathered positions.
 #[inline(always)]
 fn near<const D: usize>(
     xi: &[f64; D],
     hi: f64,
+    delta: f64,
     x: &[[f64; D]],
     h: &[f64],
     cand: &[u32],
@@ -912,7 +1029,7 @@ fn near<const D: usize>(
         // SAFETY: j <= largest < x.len(), h.len() (checked above).
         let (xj, hj) = unsafe { (x.get_unchecked(j), *h.get_unchecked(j)) };
         let r2 = dist2(xi, xj);
-        let support = SUPPORT * 0.5 * (hi + hj);
+        let support = SUPPORT * 0.5 * (hi + hj) + delta;
         *k = (r2 < support * support) as u8;
     }
 }
@@ -921,6 +1038,7 @@ crate::physics::isa::lane_dispatch! {
     fn near_isa<const D: usize>(
         xi: &[f64; D],
         hi: f64,
+        delta: f64,
         x: &[[f64; D]],
         h: &[f64],
         cand: &[u32],
@@ -1046,6 +1164,65 @@ mod tests {
         assert_eq!(nl, NeighborList::build(&x, &h, n));
     }
 
+    /// Without ghosts the lists keep a margin of a quarter of the skin beyond the support
+    /// and serve while the particles move by less: every pair within the support is in
+    /// them, in index order, and none beyond the support plus the margin at their filter;
+    /// a larger move filters them again.
+    fn margin_check<const D: usize>() {
+        let n = 500;
+        let (mut x, h, mut r) = cloud::<D>(n, 3 + D as u64, 0.03, 0.04);
+        let h_max = h.iter().cloned().fold(0.0, f64::max);
+        let margin = INNER * 0.2 * SUPPORT * h_max;
+        let mut nl = NeighborList::default();
+        nl.update(&x, &h, n, 0.2);
+        assert_eq!(nl.filter_count(), 1);
+        let at_filter = x.clone();
+        let wide = |i: usize, j: usize, at: &[[f64; D]]| {
+            let s = SUPPORT * 0.5 * (h[i] + h[j]) + margin;
+            dist2(&at[i], &at[j]) < s * s
+        };
+        let check = |nl: &NeighborList, x: &[[f64; D]], at: &[[f64; D]]| {
+            let exact = NeighborList::brute_force(x, &h, n);
+            for i in 0..n {
+                let list = nl.of(i);
+                assert!(list.windows(2).all(|w| w[0] < w[1]), "particle {i}");
+                for &j in exact.of(i) {
+                    assert!(list.contains(&j), "{D}D: pair {i} {j} missing");
+                }
+                for &j in list {
+                    assert!(wide(i, j as usize, at), "{D}D: pair {i} {j} too far");
+                }
+            }
+            exact.total_pairs()
+        };
+        let exact = check(&nl, &x, &at_filter);
+        assert!(nl.total_pairs() > exact, "no margin");
+        assert_eq!(nl.pairs_within(&x, &h), exact);
+        // Moves of at most 0.0002 along each axis: the margin (0.006 or more) holds.
+        for _ in 0..4 {
+            for p in x.iter_mut() {
+                for c in p.iter_mut() {
+                    *c += 0.0002 * (r.next().unwrap() - 0.5);
+                }
+            }
+            assert!(!nl.update(&x, &h, n, 0.2));
+            assert_eq!(nl.filter_count(), 1, "{D}D: filtered again");
+            check(&nl, &x, &at_filter);
+        }
+        // One particle moves by more than the margin: filtered (not searched) again.
+        x[7][0] += 0.5 * margin + 0.6 * margin;
+        assert!(!nl.update(&x, &h, n, 0.2), "{D}D: searched");
+        assert_eq!(nl.filter_count(), 2);
+        check(&nl, &x, &x);
+    }
+
+    #[test]
+    fn lists_without_ghosts_keep_a_margin_and_serve_until_it_is_used_up() {
+        margin_check::<1>();
+        margin_check::<2>();
+        margin_check::<3>();
+    }
+
     #[test]
     fn skin_lists_match_brute_force() {
         skin_check::<1>();
@@ -1064,9 +1241,13 @@ mod tests {
             let (mut x, h, mut r) = cloud::<D>(n + ghosts, 5 + D as u64, 0.02, 0.05);
             let mut out = vec![NeighborList::build(&x, &h, n)];
             let mut nl = NeighborList::default();
+            // Without the ghosts: lists with a margin, filtered with it.
+            let mut bare = NeighborList::default();
             for _ in 0..3 {
                 nl.update(&x, &h, n, 0.2);
                 out.push(nl.clone());
+                bare.update(&x[..n], &h[..n], n, 0.2);
+                out.push(bare.clone());
                 for p in x.iter_mut() {
                     p[0] += 0.001 * (r.next().unwrap() - 0.5);
                 }

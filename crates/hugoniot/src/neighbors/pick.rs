@@ -64,8 +64,9 @@ pub(super) unsafe fn rows<const D: usize>(
     idx.set_len(end);
 }
 
-/// Append to `idx` the candidates `cand` within the support of the particle at `xi` with h
-/// `hi_own` (positions and h gathered from `x` and `h`), in the candidates' order.
+/// Append to `idx` the candidates `cand` within the support, plus `delta`, of the particle
+/// at `xi` with h `hi_own` (positions and h gathered from `x` and `h`), in the candidates'
+/// order.
 ///
 /// # Safety
 /// The CPU has AVX-512F, AVX-512VL and POPCNT; every candidate is below `x.len()` and `h.len()`,
@@ -74,6 +75,7 @@ pub(super) unsafe fn rows<const D: usize>(
 pub(super) unsafe fn near<const D: usize>(
     xi: &[f64; D],
     hi_own: f64,
+    delta: f64,
     x: &[[f64; D]],
     h: &[f64],
     cand: &[u32],
@@ -86,6 +88,7 @@ pub(super) unsafe fn near<const D: usize>(
     let xv: [__m512d; D] = std::array::from_fn(|c| _mm512_set1_pd(xi[c]));
     let hv = _mm512_set1_pd(hi_own);
     let half = _mm512_set1_pd(SUPPORT * 0.5);
+    let dv = _mm512_set1_pd(delta);
     let stride = _mm256_set1_epi32(D as i32);
     let mut s = 0;
     while s < cand.len() {
@@ -99,7 +102,7 @@ pub(super) unsafe fn near<const D: usize>(
             r2 = _mm512_add_pd(r2, _mm512_mul_pd(d, d));
         }
         let hj = _mm512_mask_i32gather_pd::<8>(_mm512_setzero_pd(), lanes, j, h.as_ptr());
-        let sup = _mm512_mul_pd(half, _mm512_add_pd(hv, hj));
+        let sup = _mm512_add_pd(_mm512_mul_pd(half, _mm512_add_pd(hv, hj)), dv);
         let keep = _mm512_mask_cmp_pd_mask::<_CMP_LT_OQ>(lanes, r2, _mm512_mul_pd(sup, sup));
         end = append_kept(out, end, keep, j);
         s += 8;

@@ -135,9 +135,9 @@ unsafe fn gather4(base: *const f64, at: __m128i) -> __m256d {
     )
 }
 
-/// `pick::near` on AVX2: append to `idx` the candidates `cand` within the support of the
-/// particle at `xi` with h `hi_own` (positions and h gathered from `x` and `h`), in the
-/// candidates' order.
+/// `pick::near` on AVX2: append to `idx` the candidates `cand` within the support, plus
+/// `delta`, of the particle at `xi` with h `hi_own` (positions and h gathered from `x` and
+/// `h`), in the candidates' order.
 ///
 /// # Safety
 /// The CPU has AVX2 and POPCNT; every candidate is below `x.len()` and `h.len()`, and
@@ -146,6 +146,7 @@ unsafe fn gather4(base: *const f64, at: __m128i) -> __m256d {
 pub(super) unsafe fn near<const D: usize>(
     xi: &[f64; D],
     hi_own: f64,
+    delta: f64,
     x: &[[f64; D]],
     h: &[f64],
     cand: &[u32],
@@ -158,6 +159,7 @@ pub(super) unsafe fn near<const D: usize>(
     let xv: [__m256d; D] = std::array::from_fn(|c| _mm256_set1_pd(xi[c]));
     let hv = _mm256_set1_pd(hi_own);
     let half = _mm256_set1_pd(SUPPORT * 0.5);
+    let dv = _mm256_set1_pd(delta);
     let stride = _mm_set1_epi32(D as i32);
     let zero = _mm256_setzero_pd();
     let mut s = 0;
@@ -175,7 +177,7 @@ pub(super) unsafe fn near<const D: usize>(
             r2 = _mm256_add_pd(r2, _mm256_mul_pd(d, d));
         }
         let hj = gather4(h.as_ptr(), j);
-        let sup = _mm256_mul_pd(half, _mm256_add_pd(hv, hj));
+        let sup = _mm256_add_pd(_mm256_mul_pd(half, _mm256_add_pd(hv, hj)), dv);
         let near = _mm256_cmp_pd::<_CMP_LT_OQ>(r2, _mm256_mul_pd(sup, sup));
         let keep = _mm256_movemask_pd(_mm256_and_pd(near, lanes));
         end = append_kept4(out, end, keep, j);

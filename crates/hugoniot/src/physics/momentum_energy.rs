@@ -357,7 +357,10 @@ fn lane_arithmetic<const D: usize, const GC: bool, const STR: bool>(
             }
             ln.de[q] = m * (o.p * ln.inv_rr[q] + 0.5 * pi) * vg;
         }
-        ln.mu[q] = mu;
+        // The largest mu (for the time step) is over the pairs within the support (a list
+        // may hold pairs beyond it, see `NeighborList::update`): every other term of such a
+        // pair is 0, as the kernel factor f is, but its mu is not.
+        ln.mu[q] = if f != 0.0 { mu } else { 0.0 };
         ln.pi[q] = pi;
         for a in 0..D {
             ln.g[a][q] = g[a];

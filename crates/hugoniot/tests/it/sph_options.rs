@@ -2,6 +2,7 @@
 //! Rankine-Hugoniot plateau and conserves momentum.
 
 use crate::common::*;
+use hugoniot::kernel::SUPPORT;
 use hugoniot::simulation::Simulation;
 
 const P_REF: f64 = 8.3508e9;
@@ -69,7 +70,7 @@ fn xsph_reaches_the_plateau_and_conserves_momentum() {
 
 /// A small 2D Taylor bar at 200 m/s on a wall, with the fixed step of the peer benchmark
 /// (bench/peers): the particles move 0.03% of h a step, so the Verlet skin lasts long.
-fn taylor_bar(skin: f64, contact: &str) -> String {
+pub(crate) fn taylor_bar(skin: f64, contact: &str) -> String {
     format!(
         r#"
 title = "skin check"
@@ -128,13 +129,44 @@ fn the_verlet_skin_changes_only_round_off() {
             searches * 10 < updates,
             "{contact}: {searches} searches in {updates} updates with the skin"
         );
-        // The same neighbours (in another order), so the same state to round-off.
+        // Without ghosts the lists keep a margin beyond the support and serve for many
+        // steps; with ghosts they are exact, filtered at each update.
+        let filters = b.neighbors.filter_count();
+        if contact == "repulsive" {
+            assert!(
+                filters * 10 < updates,
+                "{filters} filters in {updates} updates"
+            );
+        } else {
+            // (An update without the skin searches instead.)
+            assert!(
+                filters + searches >= updates,
+                "mirror: {filters} filters, {searches} searches in {updates} updates"
+            );
+        }
+        // The same neighbours within the support (in another order; the skin's lists may
+        // hold more, beyond it, which add nothing), so the same state to round-off.
+        let p = &b.particles;
+        // (A ghost of the last evaluation, removed since, is past the particles.)
+        let within = |i: usize, j: u32| {
+            let j = j as usize;
+            if j >= p.x.len() {
+                return true;
+            }
+            let s = SUPPORT * 0.5 * (p.h[i] + p.h[j]);
+            let d: f64 = (0..2).map(|k| (p.x[i][k] - p.x[j][k]).powi(2)).sum();
+            d < s * s
+        };
+        let mut beyond = 0;
         for i in 0..a.particles.len() {
             let mut la = a.neighbors.of(i).to_vec();
             let mut lb = b.neighbors.of(i).to_vec();
             la.sort_unstable();
             lb.sort_unstable();
-            assert_eq!(la.len(), lb.len(), "{contact}: particle {i}");
+            let listed = lb.len();
+            lb.retain(|&j| within(i, j));
+            beyond += listed - lb.len();
+            assert_eq!(la, lb, "{contact}: particle {i}");
             for k in 0..2 {
                 let (xa, xb) = (a.particles.x[i][k], b.particles.x[i][k]);
                 assert!((xa - xb).abs() < 1e-12, "{contact}: x of {i}: {xa} {xb}");
@@ -142,6 +174,11 @@ fn the_verlet_skin_changes_only_round_off() {
                 assert!((va - vb).abs() < 1e-6, "{contact}: v of {i}: {va} {vb}");
             }
         }
+        assert_eq!(
+            beyond > 0,
+            contact == "repulsive",
+            "{contact}: {beyond} pairs beyond"
+        );
     }
 }
 
@@ -251,4 +288,60 @@ fn density_diffusion_stays_within_a_material() {
     sim.evaluate();
     let moving = sim.rates.drho.iter().filter(|d| **d != 0.0).count();
     assert_eq!(moving, 0, "{moving} particles change density at rest");
+}
+
+/// A pair beyond the support adds exactly nothing to the rates (the kernel and its
+/// gradient are 0 there, and the largest mu of the viscosity leaves it out), so the lists
+/// of a Verlet skin may hold such pairs (`NeighborList::update`). Mid-impact (two bars,
+/// 3.5 GPa), the rates from lists that also hold every pair within 1.3 supports equal
+/// those from the exact lists to round-off, and the largest mu bit for bit.
+#[test]
+fn pairs_beyond_the_support_add_nothing() {
+    use hugoniot::neighbors::NeighborList;
+    use hugoniot::physics::{kinematics::kinematics, momentum_energy::momentum_energy};
+    let mut sim = Simulation::<2>::new(&load(crate::resume::SKIN_BARS)).unwrap();
+    advance_to(&mut sim, 1.5e-7);
+    let p = &sim.particles;
+    let n = p.x.len();
+    let exact = NeighborList::brute_force(&p.x, &p.h, n);
+    let wide: Vec<Vec<u32>> = (0..n)
+        .map(|i| {
+            (0..n)
+                .filter(|&j| {
+                    let s = 1.3 * SUPPORT * 0.5 * (p.h[i] + p.h[j]);
+                    let d: f64 = (0..2).map(|k| (p.x[i][k] - p.x[j][k]).powi(2)).sum();
+                    j != i && d < s * s
+                })
+                .map(|j| j as u32)
+                .collect()
+        })
+        .collect();
+    let wide = NeighborList::from_lists(&wide);
+    assert!(wide.total_pairs() > exact.total_pairs() * 3 / 2);
+    let rates = |nl: &NeighborList| {
+        let mut r = sim.rates.clone();
+        kinematics(p, nl, &sim.params, &mut r);
+        momentum_energy(p, nl, &sim.params, &mut r);
+        r
+    };
+    let (a, b) = (rates(&exact), rates(&wide));
+    let scale = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let close = |what: &str, x: &[f64], y: &[f64]| {
+        let s = scale(x);
+        assert!(s > 0.0, "{what}: all zero");
+        for (i, (u, v)) in x.iter().zip(y).enumerate() {
+            assert!((u - v).abs() <= 1e-12 * s, "{what} of {i}: {u} {v}");
+        }
+    };
+    let flat = |v: &[[f64; 2]]| v.iter().flatten().copied().collect::<Vec<f64>>();
+    close("acc", &flat(&a.acc), &flat(&b.acc));
+    close("de", &a.de, &b.de);
+    close("drho", &a.drho, &b.drho);
+    let grad = |r: &hugoniot::physics::Rates<2>| -> Vec<f64> {
+        r.grad_v.iter().flatten().flatten().copied().collect()
+    };
+    close("grad v", &grad(&a), &grad(&b));
+    close("xsph", &flat(&a.xsph_dv), &flat(&b.xsph_dv));
+    assert!(a.max_mu.iter().any(|&m| m > 0.0));
+    assert_eq!(a.max_mu, b.max_mu, "the largest mu");
 }
