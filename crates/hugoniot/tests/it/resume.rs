@@ -153,45 +153,32 @@ fn resumed_flyer_plate_with_strength_is_bitwise_identical() {
 }
 
 /// Two 2D steel bars, one at 200 m/s onto the other, with the fixed step of the peer bars
-/// (bench/peers) and a wide Verlet skin: its lists (without ghosts they keep pairs beyond
-/// the support, `NeighborList::update`) are found at the first step and serve the whole
-/// run, while the impact compresses the bars by a few per cent.
-pub(crate) const SKIN_BARS: &str = r#"
-title = "two bars, skin lists"
-dimension = 2
-[time]
-end = 3.0e-7
-cfl = 0.3
-dt_max = 1.0e-9
-output_every = 1.5e-7
-[sph]
-h_factor = 2.0
-viscosity = { alpha = 0.5, beta = 0.5, eta = 0.1 }
-xsph = 0.5
-neighbour_skin = 0.12
-[materials.steel]
-density = 7850.0
-eos = { model = "mie_gruneisen", c0 = 3630.0, s = 1.8, gamma0 = 1.81 }
-strength = { model = "elastic_perfectly_plastic", shear_modulus = 8.0e10, yield_stress = 6.0e8 }
-[[bodies]]
-name = "bar"
-material = "steel"
-shape = { box = { min = [-2.0e-3, 4.2e-3], max = [2.0e-3, 8.2e-3] } }
+/// (bench/peers) and a Verlet skin of 0.12: its lists (without ghosts they keep pairs
+/// beyond the support, `NeighborList::update`) are found at the first step and serve until
+/// step 238 of 300, while the impact compresses the bars by a few per cent. (The wall of
+/// `taylor_bar` stays untouched.)
+pub(crate) fn skin_bars() -> String {
+    let t = crate::sph_options::taylor_bar(0.12, "repulsive");
+    let t = replace(
+        &t,
+        "dt_max = 1.0e-9",
+        "dt_max = 1.0e-9\noutput_every = 1.5e-7",
+    );
+    replace(
+        &t,
+        "shape = { box = { min = [-2.0e-3, 0.4e-3], max = [2.0e-3, 8.4e-3] } }
+spacing = 4.0e-4
+velocity = [0.0, -200.0]",
+        "shape = { box = { min = [-2.0e-3, 4.2e-3], max = [2.0e-3, 8.2e-3] } }
 spacing = 4.0e-4
 velocity = [0.0, -200.0]
 [[bodies]]
-name = "target"
-material = "steel"
+name = \"target\"
+material = \"steel\"
 shape = { box = { min = [-2.0e-3, 0.2e-3], max = [2.0e-3, 4.2e-3] } }
-spacing = 4.0e-4
-[[walls]]
-name = "plate"
-point = [0.0, 0.0]
-normal = [0.0, 1.0]
-contact = { model = "repulsive" }
-[output]
-directory = "unused"
-"#;
+spacing = 4.0e-4",
+    )
+}
 
 /// Which pairs beyond the support the lists hold sets where each pair falls in the
 /// fixed-order sums, so a checkpoint keeps the lists' reference: stopped at step 200, lists
@@ -199,7 +186,7 @@ directory = "unused"
 /// bits).
 #[test]
 fn resumed_impact_with_skin_lists_is_bitwise_identical() {
-    stop_and_resume_matches(SKIN_BARS, 200);
+    stop_and_resume_matches(&skin_bars(), 200);
 }
 
 #[test]

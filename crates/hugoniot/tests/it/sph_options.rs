@@ -299,7 +299,7 @@ fn density_diffusion_stays_within_a_material() {
 fn pairs_beyond_the_support_add_nothing() {
     use hugoniot::neighbors::NeighborList;
     use hugoniot::physics::{kinematics::kinematics, momentum_energy::momentum_energy};
-    let mut sim = Simulation::<2>::new(&load(crate::resume::SKIN_BARS)).unwrap();
+    let mut sim = Simulation::<2>::new(&load(&crate::resume::skin_bars())).unwrap();
     advance_to(&mut sim, 1.5e-7);
     let p = &sim.particles;
     let n = p.x.len();
