@@ -1210,7 +1210,7 @@ mod tests {
             check(&nl, &x, &at_filter);
         }
         // One particle moves by more than the margin: filtered (not searched) again.
-        x[7][0] += 0.5 * margin + 0.6 * margin;
+        x[7][0] += 1.1 * margin;
         assert!(!nl.update(&x, &h, n, 0.2), "{D}D: searched");
         assert_eq!(nl.filter_count(), 2);
         check(&nl, &x, &x);

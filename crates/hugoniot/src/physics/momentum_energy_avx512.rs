@@ -48,7 +48,6 @@ pub(super) unsafe fn cubic_pairs<const D: usize, const GC: bool, const STR: bool
     let half = _mm512_set1_pd(0.5);
     let m075 = _mm512_set1_pd(-0.75);
     let three = _mm512_set1_pd(3.0);
-    let support = _mm512_set1_pd(crate::kernel::SUPPORT);
     let sigma = _mm512_set1_pd(k.sigma());
     let eta2 = _mm512_set1_pd(eta * eta);
     let neg_alpha = _mm512_set1_pd(-alpha);
@@ -207,10 +206,10 @@ pub(super) unsafe fn cubic_pairs<const D: usize, const GC: bool, const STR: bool
             sacc[a] = _mm512_add_pd(sacc[a], acc[a]);
         }
         sde = _mm512_add_pd(sde, _mm512_maskz_mov_pd(live, de));
-        // The largest -mu of the live lanes within the support (a comparison, which skips
-        // NaN, as there; a list may hold pairs beyond the support, whose mu is not 0).
-        let sup = _mm512_mul_pd(support, h);
-        let within = _mm512_mask_cmp_pd_mask::<_CMP_LT_OQ>(live, r2, _mm512_mul_pd(sup, sup));
+        // The largest -mu of the live lanes with a kernel factor f != 0 (a comparison, which
+        // skips NaN, as there): a list may hold pairs beyond the support, where f is 0 but
+        // mu is not (momentum_energy's test, term by term).
+        let within = _mm512_mask_cmp_pd_mask::<_CMP_NEQ_UQ>(live, f, zero);
         let nm = _mm512_xor_pd(mu, sign);
         let bigger = _mm512_mask_cmp_pd_mask::<_CMP_GT_OQ>(within, nm, top);
         top = _mm512_mask_blend_pd(bigger, top, nm);
