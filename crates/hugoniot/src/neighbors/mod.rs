@@ -474,10 +474,7 @@ impl NeighborList {
                     .iter()
                     .filter(|&&j| {
                         let j = j as usize;
-                        j >= x.len().min(h.len()) || {
-                            let s = SUPPORT * 0.5 * (h[i] + h[j]);
-                            dist2(&x[i], &x[j]) < s * s
-                        }
+                        j >= x.len().min(h.len()) || within_support(x, h, i, j)
                     })
                     .count()
             })
@@ -820,10 +817,7 @@ impl NeighborList {
         let lists: Vec<Vec<u32>> = (0..n_query)
             .map(|i| {
                 (0..x.len())
-                    .filter(|&j| {
-                        let s = SUPPORT * 0.5 * (h[i] + h[j]);
-                        j != i && dist2(&x[i], &x[j]) < s * s
-                    })
+                    .filter(|&j| j != i && within_support(x, h, i, j))
                     .map(|j| j as u32)
                     .collect()
             })
@@ -1044,6 +1038,14 @@ crate::physics::isa::lane_dispatch! {
         cand: &[u32],
         keep: &mut [u8],
     ) => near
+}
+
+/// Whether particles i and j are within the support of each other: the lists' test,
+/// r^2 < (SUPPORT h_ij)^2.
+#[inline]
+fn within_support<const D: usize>(x: &[[f64; D]], h: &[f64], i: usize, j: usize) -> bool {
+    let s = SUPPORT * 0.5 * (h[i] + h[j]);
+    dist2(&x[i], &x[j]) < s * s
 }
 
 #[inline(always)]

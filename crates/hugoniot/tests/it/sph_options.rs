@@ -304,19 +304,9 @@ fn pairs_beyond_the_support_add_nothing() {
     let p = &sim.particles;
     let n = p.x.len();
     let exact = NeighborList::brute_force(&p.x, &p.h, n);
-    let wide: Vec<Vec<u32>> = (0..n)
-        .map(|i| {
-            (0..n)
-                .filter(|&j| {
-                    let s = 1.3 * SUPPORT * 0.5 * (p.h[i] + p.h[j]);
-                    let d: f64 = (0..2).map(|k| (p.x[i][k] - p.x[j][k]).powi(2)).sum();
-                    j != i && d < s * s
-                })
-                .map(|j| j as u32)
-                .collect()
-        })
-        .collect();
-    let wide = NeighborList::from_lists(&wide);
+    // The brute-force lists of h scaled by 1.3: the pairs within 1.3 supports.
+    let h_wide: Vec<f64> = p.h.iter().map(|h| 1.3 * h).collect();
+    let wide = NeighborList::brute_force(&p.x, &h_wide, n);
     assert!(wide.total_pairs() > exact.total_pairs() * 3 / 2);
     let rates = |nl: &NeighborList| {
         let mut r = sim.rates.clone();
