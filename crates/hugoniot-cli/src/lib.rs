@@ -656,6 +656,14 @@ fn print_summary(s: &RunSummary) {
         s.neighbour_searches
     );
     println!(
+        "  pair passes         {}",
+        if s.fused_passes {
+            "1 and 2 in one loop (pass 1's time is in pass 2's stage)"
+        } else {
+            "1, then 2"
+        }
+    );
+    println!(
         "  energy error        {:.3e} of the initial kinetic energy",
         s.energy_error
     );

@@ -74,6 +74,9 @@ pub struct Simulation<const D: usize> {
     /// The Verlet skin of the neighbour search, as a fraction of the largest support (0: a
     /// new search every evaluation).
     pub neighbour_skin: f64,
+    /// Pass 1 and pass 2 in one loop over the neighbours (`momentum_energy::fused_passes`),
+    /// where pass 2 reads nothing pass 1 writes; see `set_fused_passes`.
+    fused: bool,
     /// The step `advance` is taking (0 outside it): the skin is used only when the
     /// particles' relative speeds let it last a few steps of this size.
     step_dt: f64,
@@ -147,8 +150,10 @@ impl<const D: usize> Simulation<D> {
             contact_speed: Vec::new(),
             stage_times: StageTimes::default(),
             neighbour_skin: sc.sph.neighbour_skin,
+            fused: false,
             step_dt: 0.0,
         };
+        sim.fused = crate::physics::momentum_energy::fused_applies::<D>(&sim.params);
         if let ViscositySwitch::MorrisMonaghan { .. } = sim.params.viscosity.switch {
             // Start at the full alpha: the first contact is damped as without the switch.
             sim.particles.av_alpha = vec![sim.params.viscosity.alpha; n];
@@ -278,8 +283,23 @@ impl<const D: usize> Simulation<D> {
             });
     }
 
+    /// Whether pass 1 and pass 2 share one loop over the neighbours (then the stage times
+    /// hold the shared loop in pass 2, and pass 1's stage is 0).
+    pub fn fused_passes(&self) -> bool {
+        self.fused
+    }
+
+    /// Run the two passes in one loop (where `momentum_energy::can_fuse` allows it) or
+    /// apart. The default is one loop wherever both passes would run their lane loops; the
+    /// choice changes pass 1's results by round-off only. Returns the choice made.
+    pub fn set_fused_passes(&mut self, on: bool) -> bool {
+        self.fused = on && crate::physics::momentum_energy::can_fuse(&self.params);
+        self.fused
+    }
+
     /// All rates at the current state: h, ghosts, neighbour lists, pass 1, EOS, pass 2,
-    /// wall contact. The ghosts are removed again at the end.
+    /// wall contact (with the fused passes: the EOS, then passes 1 and 2 in one loop). The
+    /// ghosts are removed again at the end.
     pub fn evaluate(&mut self) {
         let mut clock = Lap::start();
         self.update_h();
@@ -320,6 +340,30 @@ impl<const D: usize> Simulation<D> {
         self.neighbors
             .update(&self.particles.x, &self.particles.h, n, skin);
         self.stage_times.neighbours += clock.lap();
+        if self.fused {
+            self.update_eos();
+            self.stage_times.constitutive += clock.lap();
+            crate::physics::momentum_energy::fused_passes(
+                &self.particles,
+                &self.neighbors,
+                &self.params,
+                &mut self.rates,
+            );
+        } else {
+            self.separate_passes(n, &mut clock);
+        }
+        self.contact(n);
+        if self.particles.len() > n {
+            self.particles.truncate(n);
+            self.rates.correction.truncate(n);
+            self.rates.art_stress.truncate(n);
+        }
+        self.stage_times.pass2 += clock.lap();
+    }
+
+    /// Pass 1, what reads its results before pass 2 (the correction's mirror images,
+    /// summation density), the EOS, the artificial stress and pass 2.
+    fn separate_passes(&mut self, n: usize, clock: &mut Lap) {
         kinematics(
             &self.particles,
             &self.neighbors,
@@ -365,6 +409,10 @@ impl<const D: usize> Simulation<D> {
             &self.params,
             &mut self.rates,
         );
+    }
+
+    /// The walls' contact forces on the n owned particles (after pass 2).
+    fn contact(&mut self, n: usize) {
         if !self.walls.is_empty() {
             let prm = ContactParams {
                 cfl: self.cfl,
@@ -391,12 +439,6 @@ impl<const D: usize> Simulation<D> {
                 &mut self.wall_scratch,
             );
         }
-        if self.particles.len() > n {
-            self.particles.truncate(n);
-            self.rates.correction.truncate(n);
-            self.rates.art_stress.truncate(n);
-        }
-        self.stage_times.pass2 += clock.lap();
     }
 
     /// The skin for this evaluation's neighbour search: `neighbour_skin` when the spread of

@@ -194,6 +194,42 @@ impl Kernel {
         by_shape!(self, run(s, r, inv_h, inv_r, out))
     }
 
+    /// `grad_over_r_lanes` into `f` (the same bits) and W into `w`, from one evaluation of
+    /// the shape, over the shortest of the slices: the pair loop of the fused passes, whose
+    /// gradient factor must be pass 2's.
+    #[inline(always)]
+    pub fn grad_over_r_and_w_lanes(
+        &self,
+        r: &[f64],
+        inv_h: &[f64],
+        inv_r: &[f64],
+        f: &mut [f64],
+        w: &mut [f64],
+    ) {
+        #[inline(always)]
+        #[allow(clippy::too_many_arguments)]
+        fn run(
+            kind: KernelKind,
+            dim: i32,
+            sigma: f64,
+            r: &[f64],
+            inv_h: &[f64],
+            inv_r: &[f64],
+            f: &mut [f64],
+            w: &mut [f64],
+        ) {
+            let pairs = f.iter_mut().zip(w.iter_mut()).zip(r).zip(inv_h).zip(inv_r);
+            for ((((fo, wo), &r), &ih), &ir) in pairs {
+                let (s, ds) = Kernel::shape_of(kind, dim, r * ih);
+                let g = sigma * Kernel::pow(ih, dim + 1) * ds * ir;
+                *fo = if r > 0.0 { g } else { 0.0 };
+                *wo = sigma * Kernel::pow(ih, dim) * s;
+            }
+        }
+        let s = self.sigma;
+        by_shape!(self, run(s, r, inv_h, inv_r, f, w))
+    }
+
     /// W and (dW/dr)/r of many pairs from r, 1/h and 1/r (see `grad_over_r_lanes`; the
     /// gradient factor is 0 at r = 0), over the shortest of the slices.
     #[inline(always)]

@@ -473,7 +473,10 @@ lane_dispatch! {
 
 /// The first n entries of `v` one by one, or n times None when `v` is empty (an option
 /// that is off keeps no buffer).
-fn optional<T: Send>(v: &mut [T], n: usize) -> impl IndexedParallelIterator<Item = Option<&mut T>> {
+pub(super) fn optional<T: Send>(
+    v: &mut [T],
+    n: usize,
+) -> impl IndexedParallelIterator<Item = Option<&mut T>> {
     if v.len() >= n {
         Either::Left(v[..n].par_iter_mut().map(Some))
     } else {

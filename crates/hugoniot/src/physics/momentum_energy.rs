@@ -38,11 +38,65 @@ pub fn momentum_energy<const D: usize>(
     rates: &mut Rates<D>,
 ) {
     match (prm.gradient_correction, prm.strength) {
-        (false, false) => run::<D, false, false>(p, nl, prm, rates),
-        (false, true) => run::<D, false, true>(p, nl, prm, rates),
-        (true, false) => run::<D, true, false>(p, nl, prm, rates),
-        (true, true) => run::<D, true, true>(p, nl, prm, rates),
+        (false, false) => run::<D, false, false, false, false>(p, nl, prm, rates),
+        (false, true) => run::<D, false, true, false, false>(p, nl, prm, rates),
+        (true, false) => run::<D, true, false, false, false>(p, nl, prm, rates),
+        (true, true) => run::<D, true, true, false, false>(p, nl, prm, rates),
     }
+}
+
+/// Whether pass 2 reads nothing that pass 1 writes, so that the two can share one loop over
+/// the neighbours (`fused_passes`): not with the gradient correction (pass 2 reads L_j),
+/// summation density (the EOS reads pass 1's density), density diffusion or the artificial
+/// stress (not in the shared loop).
+pub fn can_fuse(prm: &SphParams) -> bool {
+    !prm.gradient_correction
+        && !prm.summation_density
+        && prm.density_diffusion == 0.0
+        && prm.artificial_stress.is_none()
+}
+
+/// Whether a run takes `fused_passes`: where it can (`can_fuse`) and the two passes would
+/// run their lane loops (on AVX-512 the cubic spline has a register loop for each pass).
+pub fn fused_applies<const D: usize>(prm: &SphParams) -> bool {
+    can_fuse(prm) && !super::isa::cubic_avx512(&prm.kernel, D)
+}
+
+/// Pass 1 (`kinematics`: d rho/dt, grad v and XSPH) and pass 2 (`momentum_energy`) in one
+/// loop over the neighbours, where `can_fuse` holds: each pair is gathered, and its
+/// distance, reciprocals and kernel gradient found, once instead of twice (pass 1 was a
+/// third of the step of the 2D peer bar). The EOS runs before, not between, the passes.
+/// Pass 2's results are its own bits (the same arithmetic); pass 1's differ from
+/// `kinematics` by round-off (its 1/rho_j and kernel factor come from pass 2's
+/// reciprocals).
+pub fn fused_passes<const D: usize>(
+    p: &Particles<D>,
+    nl: &NeighborList,
+    prm: &SphParams,
+    rates: &mut Rates<D>,
+) {
+    assert!(
+        can_fuse(prm),
+        "fused passes asked for where pass 2 reads pass 1"
+    );
+    match (prm.strength, prm.xsph != 0.0) {
+        (false, false) => run::<D, false, false, true, false>(p, nl, prm, rates),
+        (false, true) => run::<D, false, false, true, true>(p, nl, prm, rates),
+        (true, false) => run::<D, false, true, true, false>(p, nl, prm, rates),
+        (true, true) => run::<D, false, true, true, true>(p, nl, prm, rates),
+    }
+}
+
+/// One particle's sums: pass 2's, and with the fused passes pass 1's.
+struct Sums<const D: usize> {
+    acc: [f64; D],
+    de: f64,
+    mu: f64,
+    acc_wall: [f64; D],
+    acc_wall_av: [f64; D],
+    grad_v: [[f64; D]; D],
+    drho: f64,
+    xsph_dv: [f64; D],
 }
 
 /// What pass 2 needs of particle i itself.
@@ -190,6 +244,14 @@ struct Lanes<const D: usize> {
     /// Partial sums of the acceleration and the energy rate, lane by lane (see `W`).
     sacc: [[f64; W]; D],
     sde: [f64; W],
+    // Pass 1's share in the fused passes (see `fused_passes`): W_ij, V_j f (V_j = m_j /
+    // rho_j) and m_j / rhobar_ij W_ij, pair by pair, and the partial sums of
+    // A = sum V_j v_ij (x) G_ij and of the XSPH sum -sum m_j / rhobar_ij W_ij v_ij.
+    kw: [f64; CHUNK],
+    vf: [f64; CHUNK],
+    xw: [f64; CHUNK],
+    sa: [[[f64; W]; D]; D],
+    sx: [[f64; W]; D],
 }
 
 /// The partial sums, lane by lane (see `LANES`).
@@ -226,6 +288,11 @@ impl<const D: usize> Lanes<D> {
             mu_max: 0.0,
             sacc: [[0.0; W]; D],
             sde: [0.0; W],
+            kw: z,
+            vf: z,
+            xw: z,
+            sa: [[[0.0; W]; D]; D],
+            sx: [[0.0; W]; D],
         })
     }
 }
@@ -247,8 +314,17 @@ pub(super) const fn comp(a: usize, b: usize) -> usize {
 /// The pair arithmetic of one gathered chunk, lanes 0..len: branch-free and over contiguous
 /// lanes, so that it vectorises. Every expression is the one-pair-at-a-time form, in the
 /// same order, so the bits do not depend on the lane width.
+///
+/// With KIN (the fused passes) it also adds the chunk's share of pass 1's sums (`kin_sums`),
+/// and with XS that of the XSPH sum, which needs W_ij too.
 #[inline(always)]
-fn lane_arithmetic<const D: usize, const GC: bool, const STR: bool>(
+fn lane_arithmetic<
+    const D: usize,
+    const GC: bool,
+    const STR: bool,
+    const KIN: bool,
+    const XS: bool,
+>(
     o: &Own<D>,
     src: &Src<D>,
     idx: &[u32],
@@ -297,12 +373,22 @@ fn lane_arithmetic<const D: usize, const GC: bool, const STR: bool>(
         ln.inv_den[q] = inv_db * rho_bar;
         ln.inv_rho_bar[q] = inv_db * den;
     }
-    k.grad_over_r_lanes(
-        &ln.r[..len],
-        &ln.inv_h[..len],
-        &ln.inv_r[..len],
-        &mut ln.f[..len],
-    );
+    if XS {
+        k.grad_over_r_and_w_lanes(
+            &ln.r[..len],
+            &ln.inv_h[..len],
+            &ln.inv_r[..len],
+            &mut ln.f[..len],
+            &mut ln.kw[..len],
+        );
+    } else {
+        k.grad_over_r_lanes(
+            &ln.r[..len],
+            &ln.inv_h[..len],
+            &ln.inv_r[..len],
+            &mut ln.f[..len],
+        );
+    }
     for q in 0..len {
         let f = ln.f[q];
         let mut g: [f64; D] = std::array::from_fn(|a| f * ln.x[a][q]);
@@ -380,6 +466,61 @@ fn lane_arithmetic<const D: usize, const GC: bool, const STR: bool>(
         top[0] = bigger(top[0], -ln.mu[q]);
     }
     ln.mu_max = top.iter().fold(0.0, |m, &x| bigger(m, x));
+    if KIN {
+        kin_sums::<D, XS>(o, ln, len);
+    }
+}
+
+/// Pass 1's sums (without the gradient correction, see `kinematics`) from a chunk's lanes
+/// of pass 2: x_ij, v_ij, m_j, f, 1/(rho_i rho_j), 1/rhobar_ij and, with XS, W_ij. Written
+/// as pass 1 writes them, lane by lane; the lanes past `len` are cleared to whole vectors
+/// (pass 2 reads none of them again).
+#[inline(always)]
+fn kin_sums<const D: usize, const XS: bool>(o: &Own<D>, ln: &mut Lanes<D>, len: usize) {
+    let end = len.div_ceil(W) * W;
+    for q in 0..len {
+        // 1/rho_j = rho_i / (rho_i rho_j).
+        ln.vf[q] = ln.m[q] * (o.rho * ln.inv_rr[q]) * ln.f[q];
+    }
+    if XS {
+        for q in 0..len {
+            ln.xw[q] = ln.m[q] * ln.inv_rho_bar[q] * ln.kw[q];
+        }
+    }
+    for q in len..end {
+        ln.vf[q] = 0.0;
+        ln.xw[q] = 0.0;
+        for a in 0..D {
+            ln.x[a][q] = 0.0;
+            ln.v[a][q] = 0.0;
+        }
+    }
+    if XS {
+        let mut sx = ln.sx;
+        for blk in (0..end).step_by(W) {
+            for l in 0..W {
+                let q = blk + l;
+                for a in 0..D {
+                    sx[a][l] -= ln.xw[q] * ln.v[a][q];
+                }
+            }
+        }
+        ln.sx = sx;
+    }
+    let mut sa = ln.sa;
+    for blk in (0..end).step_by(W) {
+        for l in 0..W {
+            let q = blk + l;
+            let vf = ln.vf[q];
+            for a in 0..D {
+                let va = vf * ln.v[a][q];
+                for b in 0..D {
+                    sa[a][b][l] += va * ln.x[b][q];
+                }
+            }
+        }
+    }
+    ln.sa = sa;
 }
 
 /// Adds lanes 0..len of the pairs' acceleration and energy rate to the partial sums.
@@ -410,7 +551,7 @@ lane_dispatch! {
 }
 
 lane_dispatch! {
-    fn lane_arithmetic_isa<const D: usize, const GC: bool, const STR: bool>(
+    fn lane_arithmetic_isa<const D: usize, const GC: bool, const STR: bool, const KIN: bool, const XS: bool>(
         o: &Own<D>,
         src: &Src<D>,
         idx: &[u32],
@@ -420,7 +561,7 @@ lane_dispatch! {
     ) => lane_arithmetic
 }
 
-fn run<const D: usize, const GC: bool, const STR: bool>(
+fn run<const D: usize, const GC: bool, const STR: bool, const KIN: bool, const XS: bool>(
     p: &Particles<D>,
     nl: &NeighborList,
     prm: &SphParams,
@@ -470,13 +611,14 @@ fn run<const D: usize, const GC: bool, const STR: bool>(
     // The cubic spline in 2D and 3D on AVX-512, without the switch and the artificial
     // stress: the pair loop in registers (see `momentum_energy_avx512`; the same bits). Its
     // gathers take i32 offsets.
-    let cubic_wide = super::isa::cubic_avx512(&k, D)
+    let cubic_wide = !KIN
+        && super::isa::cubic_avx512(&k, D)
         && !switched
         && prm.artificial_stress.is_none()
         && 9 * src.bound < i32::MAX as usize;
     #[cfg(not(target_arch = "x86_64"))]
     let _ = cubic_wide;
-    let one = |ln: &mut Lanes<D>, i: usize| -> ([f64; D], f64, f64, [f64; D], [f64; D]) {
+    let one = |ln: &mut Lanes<D>, i: usize| -> Sums<D> {
         let xi = p.x[i];
         let vi = p.v[i];
         let hi = p.h[i];
@@ -502,6 +644,22 @@ fn run<const D: usize, const GC: bool, const STR: bool>(
         let mut max_mu = 0.0f64;
         ln.sacc = [[0.0; W]; D];
         ln.sde = [0.0; W];
+        if KIN {
+            ln.sa = [[[0.0; W]; D]; D];
+        }
+        if XS {
+            ln.sx = [[0.0; W]; D];
+        }
+        let mut sums = Sums {
+            acc: [0.0; D],
+            de: 0.0,
+            mu: 0.0,
+            acc_wall: [0.0; D],
+            acc_wall_av: [0.0; D],
+            grad_v: [[0.0; D]; D],
+            drho: 0.0,
+            xsph_dv: [0.0; D],
+        };
         #[cfg(target_arch = "x86_64")]
         if cubic_wide {
             let list = nl.of(i);
@@ -521,12 +679,16 @@ fn run<const D: usize, const GC: bool, const STR: bool>(
             for a in 0..D {
                 acc_total[a] = out.sacc[a].iter().sum();
             }
-            let de = out.sde.iter().sum();
-            return (acc_total, de, out.mu_max, out.acc_wall, out.acc_wall_av);
+            sums.acc = acc_total;
+            sums.de = out.sde.iter().sum();
+            sums.mu = out.mu_max;
+            sums.acc_wall = out.acc_wall;
+            sums.acc_wall_av = out.acc_wall_av;
+            return sums;
         }
         for chunk in nl.of(i).chunks(CHUNK) {
             let len = chunk.len();
-            lane_arithmetic_isa::<D, GC, STR>(&own, &src, chunk, ln, &k, visc.eta);
+            lane_arithmetic_isa::<D, GC, STR, KIN, XS>(&own, &src, chunk, ln, &k, visc.eta);
             if let Some((_, n_exp)) = prm.artificial_stress {
                 // The artificial stress (Monaghan 2000; Gray et al. 2001) adds
                 // m_j f^n (R_i + R_j) G, f = W(r)/W(dp): a power, left out of the lanes.
@@ -561,8 +723,29 @@ fn run<const D: usize, const GC: bool, const STR: bool>(
         for a in 0..D {
             acc_total[a] = ln.sacc[a].iter().sum();
         }
-        let de = ln.sde.iter().sum();
-        (acc_total, de, max_mu, acc_wall, acc_wall_av)
+        sums.acc = acc_total;
+        sums.de = ln.sde.iter().sum();
+        sums.mu = max_mu;
+        sums.acc_wall = acc_wall;
+        sums.acc_wall_av = acc_wall_av;
+        if KIN {
+            // As `kinematics` finishes its sums without the correction: grad v = -A,
+            // d rho/dt = -rho tr(grad v), XSPH scaled by its factor.
+            let mut div = 0.0;
+            for a in 0..D {
+                for b in 0..D {
+                    sums.grad_v[a][b] = -ln.sa[a][b].iter().sum::<f64>();
+                }
+                div += sums.grad_v[a][a];
+            }
+            sums.drho = -rhoi * div;
+            if XS {
+                for a in 0..D {
+                    sums.xsph_dv[a] = prm.xsph * ln.sx[a].iter().sum::<f64>();
+                }
+            }
+        }
+        sums
     };
     // Written in place (no per-step result buffer); one set of lanes per rayon job.
     let init = || {
@@ -577,6 +760,39 @@ fn run<const D: usize, const GC: bool, const STR: bool>(
     if walls {
         rates.acc_wall.resize(n, [0.0; D]);
         rates.acc_wall_av.resize(n, [0.0; D]);
+    }
+    if KIN {
+        // Every buffer the fused passes write, the optional ones only with their option.
+        let (aw, av): (&mut [[f64; D]], &mut [[f64; D]]) = if walls {
+            (&mut rates.acc_wall[..n], &mut rates.acc_wall_av[..n])
+        } else {
+            (&mut [], &mut [])
+        };
+        let xsph: &mut [[f64; D]] = if XS { &mut rates.xsph_dv[..n] } else { &mut [] };
+        rates.acc[..n]
+            .par_iter_mut()
+            .zip(rates.de[..n].par_iter_mut())
+            .zip(rates.max_mu[..n].par_iter_mut())
+            .zip(rates.drho[..n].par_iter_mut())
+            .zip(rates.grad_v[..n].par_iter_mut())
+            .zip(super::kinematics::optional(xsph, n))
+            .zip(super::kinematics::optional(aw, n))
+            .zip(super::kinematics::optional(av, n))
+            .enumerate()
+            .for_each_init(
+                init,
+                |ln, (i, (((((((a, de), mu), dr), g), x), aw), av))| {
+                    let r = one(ln, i);
+                    (*a, *de, *mu, *dr, *g) = (r.acc, r.de, r.mu, r.drho, r.grad_v);
+                    if let Some(x) = x {
+                        *x = r.xsph_dv;
+                    }
+                    if let (Some(aw), Some(av)) = (aw, av) {
+                        (*aw, *av) = (r.acc_wall, r.acc_wall_av);
+                    }
+                },
+            );
+    } else if walls {
         rates.acc[..n]
             .par_iter_mut()
             .zip(rates.de[..n].par_iter_mut())
@@ -585,7 +801,8 @@ fn run<const D: usize, const GC: bool, const STR: bool>(
             .zip(rates.acc_wall_av[..n].par_iter_mut())
             .enumerate()
             .for_each_init(init, |ln, (i, ((((a, de), mu), aw), av))| {
-                (*a, *de, *mu, *aw, *av) = one(ln, i);
+                let r = one(ln, i);
+                (*a, *de, *mu, *aw, *av) = (r.acc, r.de, r.mu, r.acc_wall, r.acc_wall_av);
             });
     } else {
         rates.acc[..n]
@@ -595,7 +812,7 @@ fn run<const D: usize, const GC: bool, const STR: bool>(
             .enumerate()
             .for_each_init(init, |ln, (i, ((a, de), mu))| {
                 let r = one(ln, i);
-                (*a, *de, *mu) = (r.0, r.1, r.2);
+                (*a, *de, *mu) = (r.acc, r.de, r.mu);
             });
     }
 }

@@ -6,6 +6,7 @@
 mod common;
 
 mod allocation;
+mod fused_passes;
 mod impedance_mismatch;
 mod plate_impact_1d;
 mod plate_impact_multid;
