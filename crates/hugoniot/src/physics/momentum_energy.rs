@@ -244,18 +244,21 @@ struct Lanes<const D: usize> {
     /// Partial sums of the acceleration and the energy rate, lane by lane (see `W`).
     sacc: [[f64; W]; D],
     sde: [f64; W],
-    // Pass 1's share in the fused passes (see `fused_passes`): W_ij, V_j f (V_j = m_j /
-    // rho_j) and m_j / rhobar_ij W_ij, pair by pair, and the partial sums of
+    // Pass 1's share in the fused passes (see `fused_passes`), which run without the
+    // gradient correction: its lanes `l` hold W_ij, V_j f (V_j = m_j / rho_j) and
+    // m_j / rhobar_ij W_ij pair by pair (rows KW, VF, XW), and these are the partial sums of
     // A = sum V_j v_ij (x) G_ij and of the XSPH sum -sum m_j / rhobar_ij W_ij v_ij.
-    kw: [f64; CHUNK],
-    vf: [f64; CHUNK],
-    xw: [f64; CHUNK],
     sa: [[[f64; W]; D]; D],
     sx: [[f64; W]; D],
 }
 
 /// The partial sums, lane by lane (see `LANES`).
 const W: usize = LANES;
+
+/// The rows of `Lanes::l` that the fused passes use (see `Lanes::sa`).
+const KW: usize = 0;
+const VF: usize = 1;
+const XW: usize = 2;
 
 impl<const D: usize> Lanes<D> {
     fn new(alpha: f64, beta: f64) -> Box<Self> {
@@ -288,9 +291,6 @@ impl<const D: usize> Lanes<D> {
             mu_max: 0.0,
             sacc: [[0.0; W]; D],
             sde: [0.0; W],
-            kw: z,
-            vf: z,
-            xw: z,
             sa: [[[0.0; W]; D]; D],
             sx: [[0.0; W]; D],
         })
@@ -379,7 +379,7 @@ fn lane_arithmetic<
             &ln.inv_h[..len],
             &ln.inv_r[..len],
             &mut ln.f[..len],
-            &mut ln.kw[..len],
+            &mut ln.l[KW][..len],
         );
     } else {
         k.grad_over_r_lanes(
@@ -467,6 +467,11 @@ fn lane_arithmetic<
     }
     ln.mu_max = top.iter().fold(0.0, |m, &x| bigger(m, x));
     if KIN {
+        // (Folded away: `fused_passes` never sets both.)
+        assert!(
+            !GC,
+            "the fused passes keep pass 1's lanes in the correction's"
+        );
         kin_sums::<D, XS>(o, ln, len);
     }
 }
@@ -480,16 +485,16 @@ fn kin_sums<const D: usize, const XS: bool>(o: &Own<D>, ln: &mut Lanes<D>, len: 
     let end = len.div_ceil(W) * W;
     for q in 0..len {
         // 1/rho_j = rho_i / (rho_i rho_j).
-        ln.vf[q] = ln.m[q] * (o.rho * ln.inv_rr[q]) * ln.f[q];
+        ln.l[VF][q] = ln.m[q] * (o.rho * ln.inv_rr[q]) * ln.f[q];
     }
     if XS {
         for q in 0..len {
-            ln.xw[q] = ln.m[q] * ln.inv_rho_bar[q] * ln.kw[q];
+            ln.l[XW][q] = ln.m[q] * ln.inv_rho_bar[q] * ln.l[KW][q];
         }
     }
     for q in len..end {
-        ln.vf[q] = 0.0;
-        ln.xw[q] = 0.0;
+        ln.l[VF][q] = 0.0;
+        ln.l[XW][q] = 0.0;
         for a in 0..D {
             ln.x[a][q] = 0.0;
             ln.v[a][q] = 0.0;
@@ -501,7 +506,7 @@ fn kin_sums<const D: usize, const XS: bool>(o: &Own<D>, ln: &mut Lanes<D>, len: 
             for l in 0..W {
                 let q = blk + l;
                 for a in 0..D {
-                    sx[a][l] -= ln.xw[q] * ln.v[a][q];
+                    sx[a][l] -= ln.l[XW][q] * ln.v[a][q];
                 }
             }
         }
@@ -511,7 +516,7 @@ fn kin_sums<const D: usize, const XS: bool>(o: &Own<D>, ln: &mut Lanes<D>, len: 
     for blk in (0..end).step_by(W) {
         for l in 0..W {
             let q = blk + l;
-            let vf = ln.vf[q];
+            let vf = ln.l[VF][q];
             for a in 0..D {
                 let va = vf * ln.v[a][q];
                 for b in 0..D {
