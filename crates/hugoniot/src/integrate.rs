@@ -45,7 +45,7 @@ pub fn kick_drift<const D: usize>(
         .zip(half.rho.par_iter_mut())
         .zip(half.e.par_iter_mut())
         .enumerate()
-        .with_min_len(crate::parallel::LIGHT)
+        .with_min_len(crate::parallel::light(n))
         .for_each(|(i, ((((((x, v), rho), e), hv), hrho), he))| {
             let xsph = r.xsph_dv.get(i).copied().unwrap_or([0.0; D]);
             for k in 0..D {
@@ -85,7 +85,7 @@ pub fn kick<const D: usize>(
         .zip(p.rho[..n].par_iter_mut())
         .zip(p.e[..n].par_iter_mut())
         .enumerate()
-        .with_min_len(crate::parallel::LIGHT)
+        .with_min_len(crate::parallel::light(n))
         .for_each(|(i, ((v, rho), e))| {
             for k in 0..D {
                 v[k] = half.v[i][k] + hdt * r.acc[i][k];
@@ -107,7 +107,7 @@ pub fn stable_dt<const D: usize>(
     let n = r.acc.len();
     (0..n)
         .into_par_iter()
-        .with_min_len(crate::parallel::LIGHT)
+        .with_min_len(crate::parallel::light(n))
         .map(|i| {
             let h = p.h[i];
             let signal = p.sound_speed[i] + norm2(&p.v[i]).sqrt() + 1.2 * beta * r.max_mu[i];

@@ -15,11 +15,24 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
-/// The fewest particles a piece of a loop of light per-particle work (a kick, a maximum, a
-/// copy: a few dozen operations each) is split into: below it the split costs more than
-/// the second thread saves. The 2D peer bar (1 400 particles) on 2 threads spent 50% more
-/// time in integration than on 1.
+/// The fewest particles a piece of a loop of the lightest per-particle work (a difference
+/// and a maximum: the displacement test of the neighbour lists, the keys of the cell grid)
+/// is split into: below it the split costs more than the second thread saves. Split in
+/// halves, the displacement test of the 2D peer bar (1 400 particles) on 2 threads took 20%
+/// longer than on 1.
 pub const LIGHT: usize = 2048;
+
+/// The shortest piece of a loop of light per-particle work (a kick, the time-step bound,
+/// a check of the state: a few dozen operations each) over n particles: as many equal pieces
+/// as the pool has threads (rounded up to a power of two, as rayon splits in halves), and
+/// no smaller. With the workers polling (`KeepAwake`) a second thread starts such a piece at
+/// once, and the pieces do not move between threads from step to step. On the 2D peer bar on
+/// 2 threads the integration stage took 27% less time than whole on one thread (0.098 s
+/// against 0.135 s over 2000 steps, the medians of 12 runs).
+pub fn light(n: usize) -> usize {
+    let pieces = rayon::current_num_threads().next_power_of_two();
+    (n / pieces).max(1)
+}
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 

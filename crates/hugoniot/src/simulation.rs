@@ -272,11 +272,12 @@ impl<const D: usize> Simulation<D> {
             2 => x.sqrt(),
             _ => x.cbrt(),
         };
+        let piece = crate::parallel::light(p.h.len());
         p.h.par_iter_mut()
             .zip(p.h0.par_iter())
             .zip(p.rho.par_iter())
             .zip(p.material.par_iter())
-            .with_min_len(crate::parallel::LIGHT)
+            .with_min_len(piece)
             .for_each(|(((h, &h0), &rho), &m)| {
                 let ratio = root(mats[m as usize].density / rho);
                 *h = h0 * ratio.clamp(lo, hi);
@@ -456,7 +457,7 @@ impl<const D: usize> Simulation<D> {
         let spread = crate::math::spread(
             self.particles.v[..n]
                 .par_iter()
-                .with_min_len(crate::parallel::LIGHT)
+                .with_min_len(crate::parallel::light(n))
                 .copied(),
         );
         let reach = skin * crate::kernel::SUPPORT * h_max;
@@ -586,6 +587,7 @@ impl<const D: usize> Simulation<D> {
             .zip(p.h[..n].par_iter())
             .zip(p.sound_speed[..n].par_iter())
             .zip(grad.par_iter())
+            .with_min_len(crate::parallel::light(n))
             .for_each(|(((a, &h), &c), g)| {
                 let div_v: f64 = (0..D).map(|k| g[k][k]).sum();
                 *a = crate::physics::monaghan_viscosity::switch_alpha(
@@ -608,7 +610,7 @@ impl<const D: usize> Simulation<D> {
         sv.grad_v
             .par_iter_mut()
             .zip(g.par_iter())
-            .with_min_len(crate::parallel::LIGHT)
+            .with_min_len(crate::parallel::light(g.len()))
             .for_each(|(s, g)| *s = pad3(g));
     }
 
@@ -734,7 +736,7 @@ impl<const D: usize> Simulation<D> {
         };
         let bad = (0..p.len())
             .into_par_iter()
-            .with_min_len(crate::parallel::LIGHT)
+            .with_min_len(crate::parallel::light(p.len()))
             .find_first(|&i| {
                 let density_ok = p.rho[i] > 0.0 && p.rho[i].is_finite();
                 !density_ok

@@ -307,10 +307,15 @@ pub fn apply_walls<const D: usize>(
     for (wall, s) in walls.iter().zip(samples.iter_mut()) {
         // Per particle: (force vector, normal force) for those in contact.
         forces.clear();
-        forces.par_extend((0..n).into_par_iter().map(|i| match wall.model {
-            ContactModel::Mirror => mirror_force(walls, wall, p, i, prm, mirror_acc),
-            _ => contact_force(wall, p, i, prm, contact_speed[i]),
-        }));
+        forces.par_extend(
+            (0..n)
+                .into_par_iter()
+                .with_min_len(crate::parallel::light(n))
+                .map(|i| match wall.model {
+                    ContactModel::Mirror => mirror_force(walls, wall, p, i, prm, mirror_acc),
+                    _ => contact_force(wall, p, i, prm, contact_speed[i]),
+                }),
+        );
         // This step's sample, in the buffers of the one it replaces.
         let (mut force, mut cells) = (std::mem::take(&mut s.force), std::mem::take(&mut s.cells));
         force.clear();
