@@ -153,7 +153,7 @@ impl<const D: usize> Simulation<D> {
             fused: false,
             step_dt: 0.0,
         };
-        sim.fused = crate::physics::momentum_energy::fused_applies::<D>(&sim.params);
+        sim.fused = crate::physics::momentum_energy::can_fuse(&sim.params);
         if let ViscositySwitch::MorrisMonaghan { .. } = sim.params.viscosity.switch {
             // Start at the full alpha: the first contact is damped as without the switch.
             sim.particles.av_alpha = vec![sim.params.viscosity.alpha; n];
@@ -290,9 +290,9 @@ impl<const D: usize> Simulation<D> {
         self.fused
     }
 
-    /// Run the two passes in one loop (where `momentum_energy::can_fuse` allows it) or
-    /// apart. The default is one loop wherever both passes would run their lane loops; the
-    /// choice changes pass 1's results by round-off only. Returns the choice made.
+    /// Run the two passes in one loop (where `momentum_energy::can_fuse` allows it, the
+    /// default there) or apart. The choice changes pass 1's results by round-off only.
+    /// Returns the choice made.
     pub fn set_fused_passes(&mut self, on: bool) -> bool {
         self.fused = on && crate::physics::momentum_energy::can_fuse(&self.params);
         self.fused

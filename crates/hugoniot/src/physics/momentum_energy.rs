@@ -56,19 +56,15 @@ pub fn can_fuse(prm: &SphParams) -> bool {
         && prm.artificial_stress.is_none()
 }
 
-/// Whether a run takes `fused_passes`: where it can (`can_fuse`) and the two passes would
-/// run their lane loops (on AVX-512 the cubic spline has a register loop for each pass).
-pub fn fused_applies<const D: usize>(prm: &SphParams) -> bool {
-    can_fuse(prm) && !super::isa::cubic_avx512(&prm.kernel, D)
-}
-
 /// Pass 1 (`kinematics`: d rho/dt, grad v and XSPH) and pass 2 (`momentum_energy`) in one
 /// loop over the neighbours, where `can_fuse` holds: each pair is gathered, and its
 /// distance, reciprocals and kernel gradient found, once instead of twice (pass 1 was a
 /// third of the step of the 2D peer bar). The EOS runs before, not between, the passes.
 /// Pass 2's results are its own bits (the same arithmetic); pass 1's differ from
 /// `kinematics` by round-off (its 1/rho_j and kernel factor come from pass 2's
-/// reciprocals).
+/// reciprocals). It runs the lane loops on every instruction set, also where AVX-512 has
+/// register loops for the two passes apart (the cubic spline): the bits of a run must not
+/// depend on the instruction set, and the register loops give the lanes' bits.
 pub fn fused_passes<const D: usize>(
     p: &Particles<D>,
     nl: &NeighborList,

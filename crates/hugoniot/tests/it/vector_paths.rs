@@ -155,13 +155,18 @@ contact = { model = "mirror" }
 directory = "unused"
 "#;
 
+/// The bird, the fluid block and the bar without the correction run passes 1 and 2 in one
+/// loop (`momentum_energy::fused_passes`) on every path, also where AVX-512 has register
+/// loops for the cubic spline's two passes apart.
 #[test]
 fn every_vector_path_gives_the_same_bits() {
+    let bar_fused = BAR_2D.replace("gradient_correction = true", "gradient_correction = false");
     for (name, text) in [
         ("impact", IMPACT),
         ("bird", BIRD),
         ("bar_2d", BAR_2D),
         ("fluid_2d", FLUID_2D),
+        ("bar_2d without the correction", bar_fused.as_str()),
     ] {
         let base = run_on(text, Isa::Baseline);
         assert!(base.0.lines().count() > 3, "{name}: no history");
