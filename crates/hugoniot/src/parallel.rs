@@ -23,15 +23,16 @@ use std::sync::atomic::{AtomicBool, Ordering};
 pub const LIGHT: usize = 2048;
 
 /// The shortest piece of a loop of light per-particle work (a kick, the time-step bound,
-/// a check of the state: a few dozen operations each) over n particles: as many equal pieces
-/// as the pool has threads (rounded up to a power of two, as rayon splits in halves), and
-/// no smaller. With the workers polling (`KeepAwake`) a second thread starts such a piece at
-/// once, and the pieces do not move between threads from step to step. On the 2D peer bar on
-/// 2 threads the integration stage took 27% less time than whole on one thread (0.098 s
-/// against 0.135 s over 2000 steps, the medians of 12 runs).
+/// a check of the state: a few dozen operations each) over n particles: `LIGHT`, or less
+/// where that leaves a thread without a piece, down to as many equal pieces as the pool has
+/// threads (rounded up to a power of two, as rayon splits in halves). With the workers
+/// polling (`KeepAwake`) a second thread starts such a piece at once. On the 2D peer bar
+/// (1 400 particles, whole below `LIGHT`) on 2 threads the integration stage took 27% less
+/// time than whole on one thread (0.098 s against 0.135 s over 2000 steps, the medians of
+/// 12 runs).
 pub fn light(n: usize) -> usize {
     let pieces = rayon::current_num_threads().next_power_of_two();
-    (n / pieces).max(1)
+    (n / pieces).clamp(1, LIGHT)
 }
 use std::sync::Arc;
 use std::time::{Duration, Instant};

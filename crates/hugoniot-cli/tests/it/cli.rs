@@ -568,6 +568,8 @@ fn tiny_run_writes_every_output() {
     assert_eq!(summary["particles"].as_u64(), Some(220), "{summary}");
     assert!(summary["steps"].as_u64().unwrap_or(0) > 0, "{summary}");
     assert!(summary["metrics"].is_object(), "{summary}");
+    // V1 runs with the gradient correction, which pass 2 reads: the passes apart.
+    assert_eq!(summary["fused_passes"].as_bool(), Some(false), "{summary}");
     assert!(
         summary["max_pressure"].as_f64().unwrap_or(0.0) > 1e9,
         "no shock in the tiny run: {summary}"
