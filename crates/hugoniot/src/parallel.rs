@@ -14,6 +14,8 @@
 //! Dropping the guard ends the polling.
 
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 /// The fewest particles a piece of a loop of the lightest per-particle work (a difference
 /// and a maximum: the displacement test of the neighbour lists, the keys of the cell grid)
@@ -34,8 +36,6 @@ pub fn light(n: usize) -> usize {
     let pieces = rayon::current_num_threads().next_power_of_two();
     (n / pieces).clamp(1, LIGHT)
 }
-use std::sync::Arc;
-use std::time::{Duration, Instant};
 
 /// See the module documentation. Start it on a worker of the pool (inside
 /// `ThreadPool::install`); it does nothing on 1 thread.

@@ -222,7 +222,8 @@ struct Lanes<const D: usize> {
     m: [f64; CHUNK],
     /// sigma_j as [xx, yy, zz, xy, yz, zx] (with strength).
     s: [[f64; CHUNK]; 6],
-    /// L_j row by row (with the gradient correction).
+    /// L_j row by row (with the gradient correction); without it, in the fused passes, the
+    /// pair lanes of pass 1 (rows `KW`, `VF`, `XW`).
     l: [[f64; CHUNK]; 9],
     alpha: [f64; CHUNK],
     beta: [f64; CHUNK],
