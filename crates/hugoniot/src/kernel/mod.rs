@@ -206,28 +206,7 @@ impl Kernel {
         f: &mut [f64],
         w: &mut [f64],
     ) {
-        #[inline(always)]
-        #[allow(clippy::too_many_arguments)]
-        fn run(
-            kind: KernelKind,
-            dim: i32,
-            sigma: f64,
-            r: &[f64],
-            inv_h: &[f64],
-            inv_r: &[f64],
-            f: &mut [f64],
-            w: &mut [f64],
-        ) {
-            let pairs = f.iter_mut().zip(w.iter_mut()).zip(r).zip(inv_h).zip(inv_r);
-            for ((((fo, wo), &r), &ih), &ir) in pairs {
-                let (s, ds) = Kernel::shape_of(kind, dim, r * ih);
-                let g = sigma * Kernel::pow(ih, dim + 1) * ds * ir;
-                *fo = if r > 0.0 { g } else { 0.0 };
-                *wo = sigma * Kernel::pow(ih, dim) * s;
-            }
-        }
-        let s = self.sigma;
-        by_shape!(self, run(s, r, inv_h, inv_r, f, w))
+        self.w_and_f_lanes(r, inv_h, inv_r, w, f, true)
     }
 
     /// W and (dW/dr)/r of many pairs from r, 1/h and 1/r (see `grad_over_r_lanes`; the
@@ -241,12 +220,30 @@ impl Kernel {
         w: &mut [f64],
         f: &mut [f64],
     ) {
+        self.w_and_f_lanes(r, inv_h, inv_r, w, f, false)
+    }
+
+    /// W and the gradient factor from one evaluation of the shape. The order of the
+    /// factor's products sets its bits: with `grad_order` that of `grad_over_r_lanes`
+    /// (sigma h^-(d+1) W' / r, pass 2's), else sigma h^-d times h^-1 W' / r (pass 1's, which
+    /// its AVX-512 register loop repeats). A constant at every call: the branch folds away.
+    #[inline(always)]
+    fn w_and_f_lanes(
+        &self,
+        r: &[f64],
+        inv_h: &[f64],
+        inv_r: &[f64],
+        w: &mut [f64],
+        f: &mut [f64],
+        grad_order: bool,
+    ) {
         #[inline(always)]
         #[allow(clippy::too_many_arguments)]
         fn run(
             kind: KernelKind,
             dim: i32,
             sigma: f64,
+            grad_order: bool,
             r: &[f64],
             inv_h: &[f64],
             inv_r: &[f64],
@@ -258,11 +255,16 @@ impl Kernel {
                 let norm = sigma * Kernel::pow(ih, dim);
                 let (s, ds) = Kernel::shape_of(kind, dim, r * ih);
                 *wo = norm * s;
-                *fo = if r > 0.0 { norm * ih * ds * ir } else { 0.0 };
+                let g = if grad_order {
+                    sigma * Kernel::pow(ih, dim + 1) * ds * ir
+                } else {
+                    norm * ih * ds * ir
+                };
+                *fo = if r > 0.0 { g } else { 0.0 };
             }
         }
         let s = self.sigma;
-        by_shape!(self, run(s, r, inv_h, inv_r, w, f))
+        by_shape!(self, run(s, grad_order, r, inv_h, inv_r, w, f))
     }
 
     /// grad_i W(x_ij, h): `grad_over_r` times x_ij (0 at r = 0).
