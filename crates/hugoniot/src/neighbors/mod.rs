@@ -239,27 +239,36 @@ impl<const D: usize> CellGrid<D> {
     fn for_each_row(&self, p: &[f64; D], mut f: impl FnMut(u64, u64)) {
         let c = self.coords(p);
         let r = self.reach;
-        let side = (2 * r + 1) as usize;
-        let rows = side.pow(D as u32 - 1);
         let x_lo = (c[0] - r).max(0);
         let x_hi = (c[0] + r).min(self.dims[0] as i64 - 1);
-        for n in 0..rows {
-            let mut cc = c;
-            let mut m = n;
-            let mut ok = true;
-            for k in 1..D {
-                cc[k] = c[k] + (m % side) as i64 - r;
-                m /= side;
-                if cc[k] < 0 || cc[k] >= self.dims[k] as i64 {
-                    ok = false;
-                }
+        // The rows' cells across the first axis, within the box; counted off like the
+        // digits of a number, the second axis the fastest (no division per row).
+        let mut lo = [0i64; D];
+        let mut hi = [0i64; D];
+        for k in 1..D {
+            lo[k] = (c[k] - r).max(0);
+            hi[k] = (c[k] + r).min(self.dims[k] as i64 - 1);
+            if lo[k] > hi[k] {
+                return;
             }
-            if !ok {
-                continue;
-            }
-            cc[0] = x_lo;
+        }
+        let mut cc = lo;
+        cc[0] = x_lo;
+        loop {
             let key_lo = self.key(&cc);
             f(key_lo, key_lo + (x_hi - x_lo) as u64);
+            let mut k = 1;
+            loop {
+                if k >= D {
+                    return;
+                }
+                if cc[k] < hi[k] {
+                    cc[k] += 1;
+                    break;
+                }
+                cc[k] = lo[k];
+                k += 1;
+            }
         }
     }
 
