@@ -359,6 +359,34 @@ pub fn header() -> String {
     )
 }
 
+/// The short stage names of the table, in the order of `StageTimes::NAMES`.
+const SHORT: [&str; 6] = ["nbr", "p1", "cons", "p2", "int", "out"];
+
+/// Each stage's speed-up of `m` over `base` (the same case on one thread): the base's
+/// seconds in the stage over m's, in the order of `StageTimes::NAMES`; None where either
+/// run timed nothing in it. Where every stage gains about alike, a low efficiency is each
+/// thread doing the same work slower (on a shared host: the other tenants, the shared
+/// cache and memory), not a stage that runs on one thread or waits.
+pub fn stage_speed_ups(m: &Measurement, base: &Measurement) -> [Option<f64>; 6] {
+    let (a, b) = (base.stage_seconds.seconds(), m.stage_seconds.seconds());
+    std::array::from_fn(|k| (a[k] > 0.0 && b[k] > 0.0).then(|| a[k] / b[k]))
+}
+
+/// The line under a run's row with its `stage_speed_ups` over `base`.
+pub fn stage_row(m: &Measurement, base: &Measurement) -> String {
+    let parts: Vec<String> = stage_speed_ups(m, base)
+        .iter()
+        .zip(SHORT)
+        .filter_map(|(x, name)| x.map(|x| format!("{name} x{x:.2}")))
+        .collect();
+    format!(
+        "{:<10} {:>7} by stage (1 thread's seconds over these): {}\n",
+        "",
+        "",
+        parts.join(", ")
+    )
+}
+
 /// One line of the table: the figures of `m`, the stage shares in percent, and the
 /// speed-up over `base` (the same case on one thread) where given.
 pub fn row(m: &Measurement, base: Option<&Measurement>) -> String {
@@ -497,8 +525,28 @@ pub fn machine_line(available_threads: usize) -> String {
     )
 }
 
-/// The JSON document `--json` writes.
+/// The JSON document `--json` writes: each run on more than one thread also gets
+/// `stage_speed_up` (`stage_speed_ups` over the same case's run on one thread, where
+/// there is one).
 pub fn json(runs: &[Measurement], available_threads: usize) -> serde_json::Value {
+    let docs: Vec<serde_json::Value> = runs
+        .iter()
+        .map(|m| {
+            let mut doc = m.to_json();
+            let base = runs
+                .iter()
+                .find(|b| b.case == m.case && b.threads == 1 && m.threads > 1);
+            if let (Some(b), Some(map)) = (base, doc.as_object_mut()) {
+                let ups: serde_json::Map<String, serde_json::Value> = StageTimes::NAMES
+                    .iter()
+                    .zip(stage_speed_ups(m, b))
+                    .filter_map(|(name, x)| x.map(|x| (name.to_string(), x.into())))
+                    .collect();
+                map.insert("stage_speed_up".into(), ups.into());
+            }
+            doc
+        })
+        .collect();
     serde_json::json!({
         "hugoniot_version": env!("CARGO_PKG_VERSION"),
         "available_threads": available_threads,
@@ -513,6 +561,6 @@ pub fn json(runs: &[Measurement], available_threads: usize) -> serde_json::Value
                  clock_probe_ghz is the rate of a chain of dependent additions (one a \
                  cycle) on each worker just before the run, the clock the run's threads \
                  got",
-        "runs": runs.iter().map(Measurement::to_json).collect::<Vec<_>>(),
+        "runs": docs,
     })
 }

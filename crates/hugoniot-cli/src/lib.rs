@@ -360,6 +360,9 @@ fn cmd_bench(
         for (runs_t, &t) in every.into_iter().zip(&counts) {
             let m = bench::fastest(runs_t);
             print!("{}", bench::row(&m, base.as_ref()));
+            if let Some(b) = base.as_ref().filter(|_| t > 1) {
+                print!("{}", bench::stage_row(&m, b));
+            }
             if base.is_none() && t == 1 {
                 base = Some(m.clone());
             }

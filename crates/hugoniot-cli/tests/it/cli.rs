@@ -1478,6 +1478,69 @@ fn bench_repeat_reports_the_fastest_run() {
     assert_eq!(clocks.len(), want, "a probe on each worker: {r}");
 }
 
+/// `bench` without `--threads` runs each case on 1 thread and on all cores; the run on all
+/// cores then gets each stage's speed-up over the 1-thread run (the 1-thread seconds over
+/// its own), in the JSON and on a line under its row.
+#[test]
+fn bench_on_all_cores_gives_each_stage_its_speed_up() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = hugoniot(
+        &[
+            "bench",
+            "--case",
+            "plate-1d",
+            "--steps",
+            "3",
+            "--json",
+            "bench.json",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", describe(&o));
+    let doc: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("bench.json")).unwrap()).unwrap();
+    let runs = doc["runs"].as_array().expect("runs array");
+    let all = doc["available_threads"]
+        .as_u64()
+        .expect("available_threads");
+    let out = text(&o.stdout);
+    let line = out.lines().find(|l| l.contains("by stage"));
+    assert!(
+        runs[0].get("stage_speed_up").is_none(),
+        "the 1-thread run has none: {doc}"
+    );
+    if all < 2 {
+        assert_eq!(runs.len(), 1, "{doc}");
+        assert!(line.is_none(), "{}", describe(&o));
+        return;
+    }
+    assert_eq!(runs.len(), 2, "1 thread and all cores: {doc}");
+    let (one, many) = (&runs[0], &runs[1]);
+    assert_eq!(one["threads"].as_u64(), Some(1));
+    let ups = many["stage_speed_up"]
+        .as_object()
+        .expect("stage_speed_up on the run on all cores");
+    // Every stage both runs timed (the passes and the neighbour search always are), each
+    // the ratio of the two runs' seconds.
+    for stage in ["neighbour_search", "pass2_momentum_energy", "integration"] {
+        assert!(ups.contains_key(stage), "{stage} missing: {many}");
+    }
+    for (stage, x) in ups {
+        let (a, b) = (
+            one["stage_seconds"][stage].as_f64().unwrap(),
+            many["stage_seconds"][stage].as_f64().unwrap(),
+        );
+        let x = x.as_f64().expect("a number");
+        assert!(x.is_finite() && x > 0.0, "{stage}: {x}");
+        assert!(
+            (x * b / a - 1.0).abs() < 1e-12,
+            "{stage}: {x} against {a} / {b}"
+        );
+    }
+    let line = line.expect("a line of the stages' speed-ups");
+    assert!(line.contains(" p2 x") && line.contains("nbr x"), "{line}");
+}
+
 /// `bench --clock-only --threads 2`: one clock per worker, in GHz, and nothing else run;
 /// with a case it is refused.
 #[test]
