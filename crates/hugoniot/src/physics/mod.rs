@@ -11,6 +11,8 @@
 pub mod artificial_stress;
 #[cfg(target_arch = "x86_64")]
 pub(crate) mod avx512;
+#[cfg(target_arch = "x86_64")]
+mod gather_avx2;
 pub mod isa;
 pub mod kinematics;
 #[cfg(target_arch = "x86_64")]

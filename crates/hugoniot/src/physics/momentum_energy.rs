@@ -158,8 +158,18 @@ unsafe fn gather<const D: usize, const GC: bool, const STR: bool>(
         ln.p[q] = *src.p.get_unchecked(j);
         ln.m[q] = *src.m.get_unchecked(j);
     }
+    // The stress and the correction of whole groups of four neighbours as vectors where
+    // AVX2 is at hand (`gather_avx2`: the same values), the rest one by one.
+    let mut done = 0;
+    #[cfg(target_arch = "x86_64")]
+    if (STR || GC) && (D == 2 || D == 3) && super::isa::isa() != super::isa::Isa::Baseline {
+        // SAFETY: AVX2 (the instruction set in use has it); indices below src.bound.
+        done = super::gather_avx2::stress_and_correction::<D, GC, STR>(
+            idx, src.s, src.p, src.l, &mut ln.s, &mut ln.l,
+        );
+    }
     if STR {
-        for q in 0..len {
+        for q in done..len {
             let j = *idx.get_unchecked(q) as usize;
             let sj = src.s.get_unchecked(j);
             let pj = *src.p.get_unchecked(j);
@@ -176,7 +186,7 @@ unsafe fn gather<const D: usize, const GC: bool, const STR: bool>(
         }
     }
     if GC {
-        for q in 0..len {
+        for q in done..len {
             let j = *idx.get_unchecked(q) as usize;
             let lj = src.l.get_unchecked(j);
             for a in 0..D {
