@@ -1275,34 +1275,33 @@ fn shock_reports_the_elastic_plastic_state_of_v2() {
 // 8. Speed: `hugoniot bench` and the stage clocks (no timed assertions).
 // ---------------------------------------------------------------------------------------
 
+/// `hugoniot bench` with `args` and `--json bench.json` in `dir`: its output, once it has
+/// exited with 0, and the JSON it wrote.
+fn bench_json(args: &[&str], dir: &Path) -> (Output, serde_json::Value) {
+    let mut all = vec!["bench"];
+    all.extend_from_slice(args);
+    all.extend_from_slice(&["--json", "bench.json"]);
+    let o = hugoniot(&all, dir);
+    assert_eq!(o.status.code(), Some(0), "{}", describe(&o));
+    let doc = serde_json::from_slice(&std::fs::read(dir.join("bench.json")).unwrap()).unwrap();
+    (o, doc)
+}
+
 /// `bench --case plate-1d --threads 1 --steps 4 --json F`: one run of V1 (4400 particles,
 /// with strength) for 4 steps, every figure present and sane.
 #[test]
 fn bench_plate_1d_writes_json() {
     let dir = tempfile::tempdir().unwrap();
-    let o = hugoniot(
-        &[
-            "bench",
-            "--case",
-            "plate-1d",
-            "--threads",
-            "1",
-            "--steps",
-            "4",
-            "--json",
-            "bench.json",
-        ],
+    let (o, doc) = bench_json(
+        &["--case", "plate-1d", "--threads", "1", "--steps", "4"],
         dir.path(),
     );
-    assert_eq!(o.status.code(), Some(0), "{}", describe(&o));
     let out = text(&o.stdout);
     assert!(
         out.lines().any(|l| l.starts_with("plate-1d")),
         "no plate-1d row:\n{}",
         describe(&o)
     );
-    let doc: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(dir.path().join("bench.json")).unwrap()).unwrap();
     let runs = doc["runs"].as_array().expect("runs array");
     assert_eq!(runs.len(), 1, "{doc}");
     // The machine the figures are from: the CPU and the pair loops' instruction set.
@@ -1433,9 +1432,8 @@ fn bench_unknown_case_is_refused_with_the_list() {
 #[test]
 fn bench_repeat_reports_the_fastest_run() {
     let dir = tempfile::tempdir().unwrap();
-    let o = hugoniot(
+    let (o, doc) = bench_json(
         &[
-            "bench",
             "--case",
             "plate-1d",
             "--threads",
@@ -1444,14 +1442,9 @@ fn bench_repeat_reports_the_fastest_run() {
             "2",
             "--repeat",
             "3",
-            "--json",
-            "bench.json",
         ],
         dir.path(),
     );
-    assert_eq!(o.status.code(), Some(0), "{}", describe(&o));
-    let doc: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(dir.path().join("bench.json")).unwrap()).unwrap();
     let runs = doc["runs"].as_array().expect("runs array");
     assert_eq!(runs.len(), 1, "one row per case and thread count: {doc}");
     let r = &runs[0];
@@ -1484,21 +1477,7 @@ fn bench_repeat_reports_the_fastest_run() {
 #[test]
 fn bench_on_all_cores_gives_each_stage_its_speed_up() {
     let dir = tempfile::tempdir().unwrap();
-    let o = hugoniot(
-        &[
-            "bench",
-            "--case",
-            "plate-1d",
-            "--steps",
-            "3",
-            "--json",
-            "bench.json",
-        ],
-        dir.path(),
-    );
-    assert_eq!(o.status.code(), Some(0), "{}", describe(&o));
-    let doc: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(dir.path().join("bench.json")).unwrap()).unwrap();
+    let (o, doc) = bench_json(&["--case", "plate-1d", "--steps", "3"], dir.path());
     let runs = doc["runs"].as_array().expect("runs array");
     let all = doc["available_threads"]
         .as_u64()
