@@ -3,7 +3,8 @@
 //! and its 9 entries of L lie side by side), and four neighbours' rows turned into four
 //! lanes of each component by a 4 x 4 transpose. The scalar gather loads every component
 //! of every neighbour on its own (15 loads a neighbour in 3D, each merged into a vector);
-//! this loads 5. The values, and so the bits, are the same.
+//! this loads 5. The values, and so the bits, are the same. AVX-512 CPUs take it too
+//! where pass 2 runs in lanes.
 
 use std::arch::x86_64::*;
 
@@ -32,7 +33,6 @@ unsafe fn transpose4(r: [__m256d; 4]) -> [__m256d; 4] {
 /// # Safety
 /// The CPU has AVX2; D is 2 or 3; every index of `idx` is below the length of `s`, `p` and
 /// `l` where the flags read them.
-#[allow(clippy::too_many_arguments)]
 #[inline]
 #[target_feature(enable = "avx2,avx")]
 pub(super) unsafe fn stress_and_correction<const D: usize, const GC: bool, const STR: bool>(

@@ -160,14 +160,18 @@ unsafe fn gather<const D: usize, const GC: bool, const STR: bool>(
     }
     // The stress and the correction of whole groups of four neighbours as vectors where
     // AVX2 is at hand (`gather_avx2`: the same values), the rest one by one.
-    let mut done = 0;
     #[cfg(target_arch = "x86_64")]
-    if (STR || GC) && (D == 2 || D == 3) && super::isa::isa() != super::isa::Isa::Baseline {
-        // SAFETY: AVX2 (the instruction set in use has it); indices below src.bound.
-        done = super::gather_avx2::stress_and_correction::<D, GC, STR>(
-            idx, src.s, src.p, src.l, &mut ln.s, &mut ln.l,
-        );
-    }
+    let done =
+        if (STR || GC) && (D == 2 || D == 3) && super::isa::isa() != super::isa::Isa::Baseline {
+            // SAFETY: AVX2 (the instruction set in use has it); indices below src.bound.
+            super::gather_avx2::stress_and_correction::<D, GC, STR>(
+                idx, src.s, src.p, src.l, &mut ln.s, &mut ln.l,
+            )
+        } else {
+            0
+        };
+    #[cfg(not(target_arch = "x86_64"))]
+    let done = 0;
     if STR {
         for q in done..len {
             let j = *idx.get_unchecked(q) as usize;
