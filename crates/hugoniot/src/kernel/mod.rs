@@ -37,6 +37,16 @@ macro_rules! by_shape {
     };
 }
 
+/// The order of the products of a pair loop's gradient factor, which sets its bits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GradOrder {
+    /// sigma h^-d times h^-1 W' / r: pass 1's (which its AVX-512 register loop repeats).
+    Pass1,
+    /// sigma h^-(d+1) W' / r, that of `grad_over_r_lanes`: pass 2's, also in the fused
+    /// passes, whose gradient factor must be pass 2's.
+    Pass2,
+}
+
 impl Kernel {
     /// The normalisation sigma_d (for pair loops that evaluate the shape themselves).
     pub(crate) fn sigma(&self) -> f64 {
@@ -194,23 +204,10 @@ impl Kernel {
         by_shape!(self, run(s, r, inv_h, inv_r, out))
     }
 
-    /// `grad_over_r_lanes` into `f` (the same bits) and W into `w`, from one evaluation of
-    /// the shape, over the shortest of the slices: the pair loop of the fused passes, whose
-    /// gradient factor must be pass 2's.
-    #[inline(always)]
-    pub fn grad_over_r_and_w_lanes(
-        &self,
-        r: &[f64],
-        inv_h: &[f64],
-        inv_r: &[f64],
-        f: &mut [f64],
-        w: &mut [f64],
-    ) {
-        self.w_and_f_lanes(r, inv_h, inv_r, w, f, true)
-    }
-
-    /// W and (dW/dr)/r of many pairs from r, 1/h and 1/r (see `grad_over_r_lanes`; the
-    /// gradient factor is 0 at r = 0), over the shortest of the slices.
+    /// W into `w` and (dW/dr)/r into `f` of many pairs from r, 1/h and 1/r (see
+    /// `grad_over_r_lanes`; the gradient factor is 0 at r = 0), from one evaluation of the
+    /// shape, over the shortest of the slices. The order of the factor's products sets its
+    /// bits (`GradOrder`). A constant at every call: the branch folds away.
     #[inline(always)]
     pub fn w_and_grad_over_r_lanes(
         &self,
@@ -219,24 +216,9 @@ impl Kernel {
         inv_r: &[f64],
         w: &mut [f64],
         f: &mut [f64],
+        order: GradOrder,
     ) {
-        self.w_and_f_lanes(r, inv_h, inv_r, w, f, false)
-    }
-
-    /// W and the gradient factor from one evaluation of the shape. The order of the
-    /// factor's products sets its bits: with `grad_order` that of `grad_over_r_lanes`
-    /// (sigma h^-(d+1) W' / r, pass 2's), else sigma h^-d times h^-1 W' / r (pass 1's, which
-    /// its AVX-512 register loop repeats). A constant at every call: the branch folds away.
-    #[inline(always)]
-    fn w_and_f_lanes(
-        &self,
-        r: &[f64],
-        inv_h: &[f64],
-        inv_r: &[f64],
-        w: &mut [f64],
-        f: &mut [f64],
-        grad_order: bool,
-    ) {
+        let grad_order = order == GradOrder::Pass2;
         #[inline(always)]
         #[allow(clippy::too_many_arguments)]
         fn run(

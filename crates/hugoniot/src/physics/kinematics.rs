@@ -378,6 +378,7 @@ fn kernel_lanes<const D: usize, const GC: bool, const WS: bool>(
         &ln.inv_r[..len],
         &mut ln.w[..len],
         &mut ln.f[..len],
+        crate::kernel::GradOrder::Pass1,
     );
     for q in 0..len {
         ln.vf[q] = ln.m[q] * ln.inv_rho[q] * ln.f[q];

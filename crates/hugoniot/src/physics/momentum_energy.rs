@@ -385,12 +385,13 @@ fn lane_arithmetic<
         ln.inv_rho_bar[q] = inv_db * den;
     }
     if XS {
-        k.grad_over_r_and_w_lanes(
+        k.w_and_grad_over_r_lanes(
             &ln.r[..len],
             &ln.inv_h[..len],
             &ln.inv_r[..len],
-            &mut ln.f[..len],
             &mut ln.l[KW][..len],
+            &mut ln.f[..len],
+            crate::kernel::GradOrder::Pass2,
         );
     } else {
         k.grad_over_r_lanes(
