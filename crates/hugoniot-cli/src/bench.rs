@@ -339,8 +339,12 @@ pub fn fastest(runs: Vec<Measurement>) -> Measurement {
 
 /// The table header `row` lines up with.
 pub fn header() -> String {
+    let stages: Vec<String> = SHORT
+        .iter()
+        .map(|s| format!("{:>5}", format!("{s}%")))
+        .collect();
     format!(
-        "{:<10} {:>7} {:>9} {:>6} {:>9} {:>12} {:>12} {:>6} {:>7}  {:>5} {:>5} {:>5} {:>5} {:>5} {:>5}\n",
+        "{:<10} {:>7} {:>9} {:>6} {:>9} {:>12} {:>12} {:>6} {:>7}  {}\n",
         "case",
         "threads",
         "particles",
@@ -350,16 +354,12 @@ pub fn header() -> String {
         "pairs/s",
         "neigh",
         "B/part",
-        "nbr%",
-        "p1%",
-        "cons%",
-        "p2%",
-        "int%",
-        "out%"
+        stages.join(" ")
     )
 }
 
-/// The short stage names of the table, in the order of `StageTimes::NAMES`.
+/// The short stage names of the table (its header, the stages' speed-ups), in the order
+/// of `StageTimes::NAMES`.
 const SHORT: [&str; 6] = ["nbr", "p1", "cons", "p2", "int", "out"];
 
 /// Each stage's speed-up of `m` over `base` (the same case on one thread): the base's
