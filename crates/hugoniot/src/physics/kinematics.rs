@@ -60,6 +60,24 @@ pub fn kinematics<const D: usize>(
     let ws = prm.summation_density || prm.xsph != 0.0;
     // Density diffusion takes the lane loops (it needs the neighbours' material).
     let dd = prm.density_diffusion > 0.0;
+    let bound =
+        p.x.len()
+            .min(p.v.len())
+            .min(p.h.len())
+            .min(p.mass.len())
+            .min(p.rho.len());
+    // The cubic spline in 2D and 3D on AVX-512: the pair loop in registers (see
+    // `kinematics_avx512`; the same bits). Its gathers take i32 offsets.
+    let cubic_wide = !dd && super::isa::cubic_avx512(&k, D) && D * bound < i32::MAX as usize;
+    // The neighbours' [h, c, rho, m] side by side for the AVX2 gather (not used by the
+    // register loops, nor by the portable lanes).
+    let mut rec = std::mem::take(&mut rates.neighbour_scalars);
+    let vector = super::isa::isa() != super::isa::Isa::Baseline && cfg!(target_arch = "x86_64");
+    if vector && !cubic_wide && p.sound_speed.len() >= bound {
+        super::pack_scalars(p, bound, &mut rec);
+    } else {
+        rec.clear();
+    }
     let src = Src {
         x: &p.x,
         v: &p.v,
@@ -67,17 +85,9 @@ pub fn kinematics<const D: usize>(
         m: &p.mass,
         rho: &p.rho,
         material: dd.then_some(p.material.as_slice()),
-        bound: p
-            .x
-            .len()
-            .min(p.v.len())
-            .min(p.h.len())
-            .min(p.mass.len())
-            .min(p.rho.len()),
+        rec: &rec,
+        bound,
     };
-    // The cubic spline in 2D and 3D on AVX-512: the pair loop in registers (see
-    // `kinematics_avx512`; the same bits). Its gathers take i32 offsets.
-    let cubic_wide = !dd && super::isa::cubic_avx512(&k, D) && D * src.bound < i32::MAX as usize;
     let one = |ln: &mut Lanes<D>, i: usize| -> Kin<D> {
         let xi = p.x[i];
         let vi = p.v[i];
@@ -233,6 +243,7 @@ pub fn kinematics<const D: usize>(
                 }
             },
         );
+    rates.neighbour_scalars = rec;
 }
 
 /// What pass 1 needs of particle i itself.
@@ -253,6 +264,9 @@ pub(super) struct Src<'a, const D: usize> {
     pub rho: &'a [f64],
     /// Every particle's material, with density diffusion only (not in `bound`: read checked).
     pub material: Option<&'a [u16]>,
+    /// [h, c, rho, m] of every particle side by side (`Rates::neighbour_scalars`), or
+    /// empty where the gather reads the arrays above.
+    pub rec: &'a [[f64; 4]],
     /// The shortest of the slices above.
     pub bound: usize,
 }
@@ -336,7 +350,22 @@ fn kernel_lanes<const D: usize, const GC: bool, const WS: bool>(
         len == 0 || largest < src.bound,
         "neighbour index out of range"
     );
-    for (q, &j) in idx.iter().enumerate() {
+    // x_ij and v_ij of whole groups of four neighbours as vectors where AVX2 is at hand
+    // (`gather_avx2::differences`: the same values), the rest one by one.
+    #[cfg(target_arch = "x86_64")]
+    let moved = if len > 0 && super::isa::isa() != super::isa::Isa::Baseline {
+        // SAFETY: AVX2 (the instruction set in use has it); indices below src.bound.
+        unsafe {
+            super::gather_avx2::differences::<D>(
+                idx, &o.x, &o.v, src.x, src.v, &mut ln.x, &mut ln.v,
+            )
+        }
+    } else {
+        0
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let moved = 0;
+    for (q, &j) in idx.iter().enumerate().skip(moved) {
         let j = j as usize;
         // SAFETY: j <= largest < src.bound, the length of every slice read here.
         unsafe {
@@ -345,6 +374,27 @@ fn kernel_lanes<const D: usize, const GC: bool, const WS: bool>(
                 ln.x[a][q] = o.x[a] - xj[a];
                 ln.v[a][q] = o.v[a] - vj[a];
             }
+        }
+    }
+    // h, m and rho of whole groups of four from the packed records where they are built
+    // (AVX2: `gather_avx2::scalars_pass1`, the same values), the rest one by one.
+    #[cfg(target_arch = "x86_64")]
+    let packed = if src.rec.is_empty() {
+        0
+    } else {
+        // SAFETY: AVX2 (the records are built only then); indices below src.bound, which
+        // is the records' length.
+        unsafe {
+            let out = (&mut ln.h, &mut ln.m, &mut ln.rho);
+            super::gather_avx2::scalars_pass1(idx, src.rec, o.h, out)
+        }
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let packed = 0;
+    for (q, &j) in idx.iter().enumerate().skip(packed) {
+        let j = j as usize;
+        // SAFETY: j <= largest < src.bound, the length of every slice read here.
+        unsafe {
             ln.h[q] = 0.5 * (o.h + *src.h.get_unchecked(j));
             ln.m[q] = *src.m.get_unchecked(j);
             ln.rho[q] = *src.rho.get_unchecked(j);

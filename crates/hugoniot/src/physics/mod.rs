@@ -74,6 +74,11 @@ pub struct Rates<const D: usize> {
     /// The artificial-viscosity part of `acc_wall`, m/s^2 (the gauge reports how much of
     /// the contact pressure is numerical viscosity).
     pub acc_wall_av: Vec<Vector<D>>,
+    /// Scratch of the pair loops on AVX2 CPUs: every particle's [h, c, rho, m] side by
+    /// side (`pack_scalars`), so that four neighbours' are read as four vectors
+    /// (`gather_avx2::scalars`) instead of sixteen loads. Each pass fills it from the
+    /// particle arrays before it reads it: not part of the state, not in checkpoints.
+    pub neighbour_scalars: Vec<[f64; 4]>,
 }
 
 impl<const D: usize> Rates<D> {
@@ -112,6 +117,28 @@ impl<const D: usize> Rates<D> {
             wall_ghost_start: usize::MAX,
             acc_wall: Vec::new(),
             acc_wall_av: Vec::new(),
+            neighbour_scalars: Vec::new(),
         }
     }
+}
+
+/// `out[j] = [h_j, c_j, rho_j, m_j]` for the first `len` particles (see
+/// `Rates::neighbour_scalars`). Every slice read holds at least `len` values.
+pub(crate) fn pack_scalars<const D: usize>(
+    p: &crate::particles::Particles<D>,
+    len: usize,
+    out: &mut Vec<[f64; 4]>,
+) {
+    use rayon::prelude::*;
+    out.resize(len, [0.0; 4]);
+    let (h, c, rho, m) = (
+        &p.h[..len],
+        &p.sound_speed[..len],
+        &p.rho[..len],
+        &p.mass[..len],
+    );
+    out.par_iter_mut()
+        .with_min_len(4096)
+        .enumerate()
+        .for_each(|(j, r)| *r = [h[j], c[j], rho[j], m[j]]);
 }

@@ -119,6 +119,9 @@ pub(super) struct Src<'a, const D: usize> {
     pub rho: &'a [f64],
     pub p: &'a [f64],
     pub m: &'a [f64],
+    /// [h, c, rho, m] of every particle side by side (`Rates::neighbour_scalars`), or
+    /// empty where the gather reads the arrays above.
+    pub rec: &'a [[f64; 4]],
     pub s: &'a [[f64; 6]],
     pub l: &'a [[[f64; D]; D]],
     /// Empty without the viscosity switch.
@@ -143,20 +146,59 @@ unsafe fn gather<const D: usize, const GC: bool, const STR: bool>(
     ln: &mut Lanes<D>,
 ) {
     let len = idx.len().min(CHUNK);
-    for q in 0..len {
+    // x_ij and v_ij of whole groups of four neighbours as vectors where AVX2 is at hand
+    // (`gather_avx2::differences`: the same values), the rest one by one.
+    #[cfg(target_arch = "x86_64")]
+    let moved = if super::isa::isa() != super::isa::Isa::Baseline {
+        // SAFETY: AVX2 (the instruction set in use has it); indices below src.bound.
+        super::gather_avx2::differences::<D>(idx, &o.x, &o.v, src.x, src.v, &mut ln.x, &mut ln.v)
+    } else {
+        0
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let moved = 0;
+    for q in moved..len {
         let j = *idx.get_unchecked(q) as usize;
         let (xj, vj) = (src.x.get_unchecked(j), src.v.get_unchecked(j));
         for a in 0..D {
             ln.x[a][q] = o.x[a] - xj[a];
             ln.v[a][q] = o.v[a] - vj[a];
         }
+    }
+    // h, c, rho and m of whole groups of four from the packed records where they are
+    // built (AVX2: `gather_avx2::scalars`, the same values), the rest one by one.
+    #[cfg(target_arch = "x86_64")]
+    let packed = if src.rec.is_empty() {
+        0
+    } else {
+        // SAFETY: AVX2 (the records are built only then); indices below src.bound, which
+        // is the records' length.
+        let own = [o.h, o.c, o.rho];
+        let out = (
+            &mut ln.h,
+            &mut ln.c_bar,
+            &mut ln.rho_bar,
+            &mut ln.rho,
+            &mut ln.m,
+        );
+        super::gather_avx2::scalars(idx, src.rec, own, out)
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let packed = 0;
+    for q in packed..len {
+        let j = *idx.get_unchecked(q) as usize;
         ln.h[q] = 0.5 * (o.h + *src.h.get_unchecked(j));
         ln.c_bar[q] = 0.5 * (o.c + *src.c.get_unchecked(j));
         let rj = *src.rho.get_unchecked(j);
         ln.rho_bar[q] = 0.5 * (o.rho + rj);
         ln.rho[q] = rj;
-        ln.p[q] = *src.p.get_unchecked(j);
         ln.m[q] = *src.m.get_unchecked(j);
+    }
+    if !STR {
+        // (With strength the stress lanes hold p_j.)
+        for q in 0..len {
+            ln.p[q] = *src.p.get_unchecked(*idx.get_unchecked(q) as usize);
+        }
     }
     // The stress and the correction of whole groups of four neighbours as vectors where
     // AVX2 is at hand (`gather_avx2`: the same values), the rest one by one.
@@ -610,7 +652,25 @@ fn run<const D: usize, const GC: bool, const STR: bool, const KIN: bool, const X
     if switched {
         bound = bound.min(p.av_alpha.len());
     }
+    // The cubic spline in 2D and 3D on AVX-512, without the switch and the artificial
+    // stress: the pair loop in registers (see `momentum_energy_avx512`; the same bits). Its
+    // gathers take i32 offsets.
+    let cubic_wide = !KIN
+        && super::isa::cubic_avx512(&k, D)
+        && !switched
+        && prm.artificial_stress.is_none()
+        && 9 * bound < i32::MAX as usize;
+    // The neighbours' [h, c, rho, m] side by side for the AVX2 gather (not used by the
+    // register loops, nor by the portable lanes).
+    let mut rec = std::mem::take(&mut rates.neighbour_scalars);
+    let vector = super::isa::isa() != super::isa::Isa::Baseline && cfg!(target_arch = "x86_64");
+    if vector && !cubic_wide {
+        super::pack_scalars(p, bound, &mut rec);
+    } else {
+        rec.clear();
+    }
     let src = Src {
+        rec: &rec,
         x: &p.x,
         v: &p.v,
         h: &p.h,
@@ -625,14 +685,6 @@ fn run<const D: usize, const GC: bool, const STR: bool, const KIN: bool, const X
         inv_alpha_max,
         bound,
     };
-    // The cubic spline in 2D and 3D on AVX-512, without the switch and the artificial
-    // stress: the pair loop in registers (see `momentum_energy_avx512`; the same bits). Its
-    // gathers take i32 offsets.
-    let cubic_wide = !KIN
-        && super::isa::cubic_avx512(&k, D)
-        && !switched
-        && prm.artificial_stress.is_none()
-        && 9 * src.bound < i32::MAX as usize;
     #[cfg(not(target_arch = "x86_64"))]
     let _ = cubic_wide;
     let one = |ln: &mut Lanes<D>, i: usize| -> Sums<D> {
@@ -832,6 +884,7 @@ fn run<const D: usize, const GC: bool, const STR: bool, const KIN: bool, const X
                 (*a, *de, *mu) = (r.acc, r.de, r.mu);
             });
     }
+    rates.neighbour_scalars = rec;
 }
 
 /// The in-plane D x D block of sigma = -p I + S, S stored as [xx, yy, zz, xy, yz, zx].
