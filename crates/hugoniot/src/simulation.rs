@@ -338,8 +338,12 @@ impl<const D: usize> Simulation<D> {
             self.rates.wall_ghost_start = start;
         }
         let skin = self.skin_this_step(n, h_max);
+        // The search's scratch and the passes' neighbour records share one buffer.
+        let records = std::mem::take(&mut self.rates.neighbour_scalars);
+        self.neighbors.return_scratch(records);
         self.neighbors
             .update(&self.particles.x, &self.particles.h, n, skin);
+        self.rates.neighbour_scalars = self.neighbors.lend_scratch();
         self.stage_times.neighbours += clock.lap();
         if self.fused {
             self.update_eos();

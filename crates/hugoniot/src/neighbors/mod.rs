@@ -446,6 +446,21 @@ impl NeighborList {
         &self.blocks[b][self.starts[k] as usize..self.starts[k + 1] as usize]
     }
 
+    /// The search's scratch buffer (positions and h in cell order, read only inside
+    /// `update`), lent to other work between updates: the passes' neighbour records
+    /// (`Rates::neighbour_scalars`) use the same memory (32 B a particle in 3D).
+    pub fn lend_scratch(&mut self) -> Vec<f64> {
+        std::mem::take(&mut self.sorted)
+    }
+
+    /// Take a buffer back for the scratch (the one `lend_scratch` gave, say), keeping the
+    /// larger of it and the one held.
+    pub fn return_scratch(&mut self, buffer: Vec<f64>) {
+        if buffer.capacity() > self.sorted.capacity() {
+            self.sorted = buffer;
+        }
+    }
+
     /// (updates, searches): how many `update` calls there were, and how many of them
     /// searched the cells (the others filtered the candidates of the skin).
     pub fn update_counts(&self) -> (u64, u64) {
@@ -1120,6 +1135,30 @@ mod tests {
         check::<1>();
         check::<2>();
         check::<3>();
+    }
+
+    #[test]
+    fn a_lent_scratch_comes_back_and_the_lists_stay_the_same() {
+        let n = 600;
+        let (x, h, _) = cloud::<3>(n, 5, 0.03, 0.04);
+        let mut nl = NeighborList::default();
+        nl.update(&x, &h, n, 0.0);
+        let first = nl.clone();
+        // Lent, overwritten by other work, then given back: the next search refills it.
+        let mut lent = nl.lend_scratch();
+        assert!(
+            lent.capacity() >= 4 * n,
+            "the 3D scratch holds x, y, z and h"
+        );
+        lent.iter_mut().for_each(|v| *v = f64::NAN);
+        nl.return_scratch(lent);
+        nl.update(&x, &h, n, 0.0);
+        assert!(nl == first, "the lists changed with a reused scratch");
+        // A smaller buffer offered back is dropped; a larger one replaces the scratch.
+        let held = nl.lend_scratch().capacity();
+        nl.return_scratch(Vec::with_capacity(held + 64));
+        nl.return_scratch(Vec::with_capacity(8));
+        assert_eq!(nl.lend_scratch().capacity(), held + 64);
     }
 
     /// Sets equal to the brute-force lists, the particles first in index order.

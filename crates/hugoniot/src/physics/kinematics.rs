@@ -71,13 +71,13 @@ pub fn kinematics<const D: usize>(
     let cubic_wide = !dd && super::isa::cubic_avx512(&k, D) && D * bound < i32::MAX as usize;
     // The neighbours' [h, c, rho, m] side by side for the AVX2 gather (not used by the
     // register loops, nor by the portable lanes).
-    let mut rec = std::mem::take(&mut rates.neighbour_scalars);
+    let mut buffer = std::mem::take(&mut rates.neighbour_scalars);
     let vector = super::isa::isa() != super::isa::Isa::Baseline && cfg!(target_arch = "x86_64");
-    if vector && !cubic_wide && p.sound_speed.len() >= bound {
-        super::pack_scalars(p, bound, &mut rec);
+    let rec: &[[f64; 4]] = if vector && !cubic_wide && p.sound_speed.len() >= bound {
+        super::pack_scalars(p, bound, &mut buffer)
     } else {
-        rec.clear();
-    }
+        &[]
+    };
     let src = Src {
         x: &p.x,
         v: &p.v,
@@ -85,7 +85,7 @@ pub fn kinematics<const D: usize>(
         m: &p.mass,
         rho: &p.rho,
         material: dd.then_some(p.material.as_slice()),
-        rec: &rec,
+        rec,
         bound,
     };
     let one = |ln: &mut Lanes<D>, i: usize| -> Kin<D> {
@@ -243,7 +243,7 @@ pub fn kinematics<const D: usize>(
                 }
             },
         );
-    rates.neighbour_scalars = rec;
+    rates.neighbour_scalars = buffer;
 }
 
 /// What pass 1 needs of particle i itself.

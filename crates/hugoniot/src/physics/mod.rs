@@ -75,10 +75,12 @@ pub struct Rates<const D: usize> {
     /// the contact pressure is numerical viscosity).
     pub acc_wall_av: Vec<Vector<D>>,
     /// Scratch of the pair loops on AVX2 CPUs: every particle's [h, c, rho, m] side by
-    /// side (`pack_scalars`), so that four neighbours' are read as four vectors
-    /// (`gather_avx2::scalars`) instead of sixteen loads. Each pass fills it from the
-    /// particle arrays before it reads it: not part of the state, not in checkpoints.
-    pub neighbour_scalars: Vec<[f64; 4]>,
+    /// side, four values a particle (`pack_scalars`), so that four neighbours' are read as
+    /// four vectors (`gather_avx2::scalars`) instead of sixteen loads. Each pass fills it
+    /// from the particle arrays before it reads it: not part of the state, not in
+    /// checkpoints. Between neighbour searches it holds the search's scratch memory
+    /// (`Simulation::evaluate` lends it: `NeighborList::lend_scratch`).
+    pub neighbour_scalars: Vec<f64>,
 }
 
 impl<const D: usize> Rates<D> {
@@ -122,23 +124,26 @@ impl<const D: usize> Rates<D> {
     }
 }
 
-/// `out[j] = [h_j, c_j, rho_j, m_j]` for the first `len` particles (see
-/// `Rates::neighbour_scalars`). Every slice read holds at least `len` values.
-pub(crate) fn pack_scalars<const D: usize>(
+/// `[h_j, c_j, rho_j, m_j]` for the first `len` particles into `out` (see
+/// `Rates::neighbour_scalars`), returned as records. Every slice read holds at least `len`
+/// values.
+pub(crate) fn pack_scalars<'a, const D: usize>(
     p: &crate::particles::Particles<D>,
     len: usize,
-    out: &mut Vec<[f64; 4]>,
-) {
+    out: &'a mut Vec<f64>,
+) -> &'a [[f64; 4]] {
     use rayon::prelude::*;
-    out.resize(len, [0.0; 4]);
+    out.resize(4 * len, 0.0);
+    let rec: &mut [[f64; 4]] = bytemuck::cast_slice_mut(&mut out[..4 * len]);
     let (h, c, rho, m) = (
         &p.h[..len],
         &p.sound_speed[..len],
         &p.rho[..len],
         &p.mass[..len],
     );
-    out.par_iter_mut()
+    rec.par_iter_mut()
         .with_min_len(4096)
         .enumerate()
         .for_each(|(j, r)| *r = [h[j], c[j], rho[j], m[j]]);
+    rec
 }

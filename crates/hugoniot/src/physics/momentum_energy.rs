@@ -662,15 +662,15 @@ fn run<const D: usize, const GC: bool, const STR: bool, const KIN: bool, const X
         && 9 * bound < i32::MAX as usize;
     // The neighbours' [h, c, rho, m] side by side for the AVX2 gather (not used by the
     // register loops, nor by the portable lanes).
-    let mut rec = std::mem::take(&mut rates.neighbour_scalars);
+    let mut buffer = std::mem::take(&mut rates.neighbour_scalars);
     let vector = super::isa::isa() != super::isa::Isa::Baseline && cfg!(target_arch = "x86_64");
-    if vector && !cubic_wide {
-        super::pack_scalars(p, bound, &mut rec);
+    let rec: &[[f64; 4]] = if vector && !cubic_wide {
+        super::pack_scalars(p, bound, &mut buffer)
     } else {
-        rec.clear();
-    }
+        &[]
+    };
     let src = Src {
-        rec: &rec,
+        rec,
         x: &p.x,
         v: &p.v,
         h: &p.h,
@@ -884,7 +884,7 @@ fn run<const D: usize, const GC: bool, const STR: bool, const KIN: bool, const X
                 (*a, *de, *mu) = (r.acc, r.de, r.mu);
             });
     }
-    rates.neighbour_scalars = rec;
+    rates.neighbour_scalars = buffer;
 }
 
 /// The in-plane D x D block of sigma = -p I + S, S stored as [xx, yy, zz, xy, yz, zx].
