@@ -49,6 +49,10 @@ pub fn build_particles<const D: usize>(loaded: &Loaded) -> Result<Particles<D>, 
                 Some("make the shape larger than the spacing, or the spacing smaller".into()),
             ));
         }
+        if D == 3 {
+            // Neighbours near in memory (see `block_order`).
+            geometry::block_order(&mut pts, geometry::BLOCK_SPACINGS * body.spacing);
+        }
         let rotate = body.rotate.as_ref().map(|r| (r.axis.as_slice(), r.degrees));
         geometry::transform_points(&mut pts, rotate, &body.translate, D);
         // The whole body's centroid (the spin is about it), before the symmetry cut.

@@ -238,3 +238,84 @@ mod tests {
         assert!((n * dx * dx - a).abs() / a < 0.01);
     }
 }
+
+/// The edge of the blocks of `block_order`, in lattice spacings. Measured on impact-3d
+/// (321 552 particles) and the same impact at twice the spacing (40 224), side by side with
+/// the lattice's order: blocks of 24 made the step 6% and 2% faster; of 12, 5% faster and
+/// 2% slower; of 6, slower.
+pub const BLOCK_SPACINGS: f64 = 24.0;
+
+/// Reorder 3D sites into cubic blocks of `edge` (m): the blocks in Morton (Z) order, the
+/// sites of a block in their order before (the lattice's, x fastest). The pair loops visit
+/// the particles in index order, and in the lattice's order the neighbours of a plate's
+/// row lie a whole layer of the plate apart in memory, and on the 321 552-particle
+/// impact-3d every stage that reads the neighbours is slower for it (pass 2 7%, the
+/// neighbour search 6%). Deterministic (a stable sort on the block's key).
+pub fn block_order(pts: &mut [[f64; 3]], edge: f64) {
+    if pts.is_empty() || !(edge > 0.0) {
+        return;
+    }
+    let mut lo = [f64::INFINITY; 3];
+    for q in pts.iter() {
+        for a in 0..3 {
+            lo[a] = lo[a].min(q[a]);
+        }
+    }
+    // 21 bits a block coordinate, interleaved z y x from the top.
+    let key = |q: &[f64; 3]| -> u64 {
+        let mut k = 0u64;
+        for a in 0..3 {
+            let c = (((q[a] - lo[a]) / edge) as u64).min((1 << 21) - 1);
+            for bit in 0..21 {
+                k |= ((c >> bit) & 1) << (3 * bit + a);
+            }
+        }
+        k
+    };
+    pts.sort_by_cached_key(key);
+}
+
+#[cfg(test)]
+mod block_tests {
+    use super::*;
+
+    #[test]
+    fn blocks_keep_the_sites_and_the_lattice_order_inside_each_block() {
+        // A 30 x 20 x 10 lattice in blocks of 8 spacings.
+        let mut pts: Vec<[f64; 3]> = (0..10)
+            .flat_map(|z| {
+                (0..20).flat_map(move |y| (0..30).map(move |x| [x as f64, y as f64, z as f64]))
+            })
+            .collect();
+        let before = pts.clone();
+        block_order(&mut pts, 8.0);
+        let mut a = pts.clone();
+        let mut b = before;
+        let cmp = |p: &[f64; 3], q: &[f64; 3]| p.partial_cmp(q).unwrap();
+        a.sort_by(cmp);
+        b.sort_by(cmp);
+        assert_eq!(a, b, "the same sites");
+        let block = |p: &[f64; 3]| [0, 1, 2].map(|k| (p[k] / 8.0) as i64);
+        // Each block's sites are contiguous, in lattice order (z, then y, then x).
+        let mut seen = std::collections::HashSet::new();
+        for w in pts.windows(2) {
+            if block(&w[0]) == block(&w[1]) {
+                let order = |p: &[f64; 3]| (p[2], p[1], p[0]);
+                assert!(order(&w[0]) < order(&w[1]), "{:?} before {:?}", w[0], w[1]);
+            } else {
+                assert!(seen.insert(block(&w[0])), "block {:?} split", block(&w[0]));
+            }
+        }
+        // The first blocks are the Morton order's: (0,0,0), (1,0,0), (0,1,0), (1,1,0), (0,0,1).
+        let mut firsts = vec![block(&pts[0])];
+        for p in &pts {
+            if *firsts.last().unwrap() != block(p) {
+                firsts.push(block(p));
+            }
+        }
+        assert_eq!(
+            &firsts[..5],
+            &[[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0], [0, 0, 1]]
+        );
+    }
+}

@@ -16,7 +16,7 @@ mod lattice;
 mod shapes;
 mod transform;
 
-pub use lattice::{lattice_axis_range, lattice_fill};
+pub use lattice::{block_order, lattice_axis_range, lattice_fill, BLOCK_SPACINGS};
 pub use transform::{
     centroid, rigid_velocity, rotate_points, rotation_valid_in_2d, transform_points,
 };
