@@ -252,7 +252,7 @@ pub const BLOCK_SPACINGS: f64 = 24.0;
 /// impact-3d every stage that reads the neighbours is slower for it (pass 2 7%, the
 /// neighbour search 6%). Deterministic (a stable sort on the block's key).
 pub fn block_order(pts: &mut [[f64; 3]], edge: f64) {
-    if pts.is_empty() || !(edge > 0.0) {
+    if pts.is_empty() || edge.is_nan() || edge <= 0.0 {
         return;
     }
     let mut lo = [f64::INFINITY; 3];
