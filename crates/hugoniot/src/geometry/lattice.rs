@@ -95,6 +95,42 @@ pub fn lattice_fill(
         .collect()
 }
 
+/// The edge of the blocks of `block_order`, in lattice spacings. Measured on impact-3d
+/// (321 552 particles) and the same impact at twice the spacing (40 224), side by side with
+/// the lattice's order: blocks of 24 made the step 6% and 2% faster; of 12, 5% faster and
+/// 2% slower; of 6, slower.
+pub const BLOCK_SPACINGS: f64 = 24.0;
+
+/// Reorder 3D sites into cubic blocks of `edge` (m): the blocks in Morton (Z) order, the
+/// sites of a block in their order before (the lattice's, x fastest). The pair loops visit
+/// the particles in index order, and in the lattice's order the neighbours of a plate's
+/// row lie a whole layer of the plate apart in memory, and on the 321 552-particle
+/// impact-3d every stage that reads the neighbours is slower for it (pass 2 7%, the
+/// neighbour search 6%). Deterministic (a stable sort on the block's key).
+pub fn block_order(pts: &mut [[f64; 3]], edge: f64) {
+    if pts.is_empty() || edge.is_nan() || edge <= 0.0 {
+        return;
+    }
+    let mut lo = [f64::INFINITY; 3];
+    for q in pts.iter() {
+        for a in 0..3 {
+            lo[a] = lo[a].min(q[a]);
+        }
+    }
+    // 21 bits a block coordinate, interleaved z y x from the top.
+    let key = |q: &[f64; 3]| -> u64 {
+        let mut k = 0u64;
+        for a in 0..3 {
+            let c = (((q[a] - lo[a]) / edge) as u64).min((1 << 21) - 1);
+            for bit in 0..21 {
+                k |= ((c >> bit) & 1) << (3 * bit + a);
+            }
+        }
+        k
+    };
+    pts.sort_by_cached_key(key);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -237,47 +273,6 @@ mod tests {
         let n = lattice_fill(&ring, dx, None, 2).len() as f64;
         assert!((n * dx * dx - a).abs() / a < 0.01);
     }
-}
-
-/// The edge of the blocks of `block_order`, in lattice spacings. Measured on impact-3d
-/// (321 552 particles) and the same impact at twice the spacing (40 224), side by side with
-/// the lattice's order: blocks of 24 made the step 6% and 2% faster; of 12, 5% faster and
-/// 2% slower; of 6, slower.
-pub const BLOCK_SPACINGS: f64 = 24.0;
-
-/// Reorder 3D sites into cubic blocks of `edge` (m): the blocks in Morton (Z) order, the
-/// sites of a block in their order before (the lattice's, x fastest). The pair loops visit
-/// the particles in index order, and in the lattice's order the neighbours of a plate's
-/// row lie a whole layer of the plate apart in memory, and on the 321 552-particle
-/// impact-3d every stage that reads the neighbours is slower for it (pass 2 7%, the
-/// neighbour search 6%). Deterministic (a stable sort on the block's key).
-pub fn block_order(pts: &mut [[f64; 3]], edge: f64) {
-    if pts.is_empty() || edge.is_nan() || edge <= 0.0 {
-        return;
-    }
-    let mut lo = [f64::INFINITY; 3];
-    for q in pts.iter() {
-        for a in 0..3 {
-            lo[a] = lo[a].min(q[a]);
-        }
-    }
-    // 21 bits a block coordinate, interleaved z y x from the top.
-    let key = |q: &[f64; 3]| -> u64 {
-        let mut k = 0u64;
-        for a in 0..3 {
-            let c = (((q[a] - lo[a]) / edge) as u64).min((1 << 21) - 1);
-            for bit in 0..21 {
-                k |= ((c >> bit) & 1) << (3 * bit + a);
-            }
-        }
-        k
-    };
-    pts.sort_by_cached_key(key);
-}
-
-#[cfg(test)]
-mod block_tests {
-    use super::*;
 
     #[test]
     fn blocks_keep_the_sites_and_the_lattice_order_inside_each_block() {
