@@ -106,7 +106,7 @@ pub const BLOCK_SPACINGS: f64 = 24.0;
 /// the particles in index order, and in the lattice's order the neighbours of a plate's
 /// row lie a whole layer of the plate apart in memory, and on the 321 552-particle
 /// impact-3d every stage that reads the neighbours is slower for it (pass 2 7%, the
-/// neighbour search 6%). Deterministic (a stable sort on the block's key).
+/// neighbour search 6%). Deterministic: a stable sort on the block's key (in parallel).
 pub fn block_order(pts: &mut [[f64; 3]], edge: f64) {
     if pts.is_empty() || edge.is_nan() || edge <= 0.0 {
         return;
@@ -128,7 +128,7 @@ pub fn block_order(pts: &mut [[f64; 3]], edge: f64) {
         }
         k
     };
-    pts.sort_by_cached_key(key);
+    pts.par_sort_by_cached_key(key);
 }
 
 #[cfg(test)]
