@@ -15,6 +15,9 @@
 
 use std::arch::x86_64::*;
 
+/// One value's lanes of a chunk of neighbours.
+type Lane = [f64; super::momentum_energy::CHUNK];
+
 /// Columns r0..r3 (four neighbours' rows of four) turned into rows: out[m] holds
 /// component m of the four, in the order of the neighbours.
 #[inline]
@@ -47,8 +50,8 @@ pub(super) unsafe fn stress_and_correction<const D: usize, const GC: bool, const
     s: &[[f64; 6]],
     p: &[f64],
     l: &[[[f64; D]; D]],
-    ls: &mut [[f64; super::momentum_energy::CHUNK]; 6],
-    ll: &mut [[f64; super::momentum_energy::CHUNK]; 9],
+    ls: &mut [Lane; 6],
+    ll: &mut [Lane; 9],
 ) -> usize {
     debug_assert!(D == 2 || D == 3);
     let whole = idx.len().min(super::momentum_energy::CHUNK) / 4 * 4;
@@ -97,7 +100,7 @@ pub(super) unsafe fn stress_and_correction<const D: usize, const GC: bool, const
 }
 
 /// The first `4 * (idx.len() / 4)` neighbours `idx` in whole groups of four, as the scalar
-/// gathers of both passes write them: `dx[a][q] = ox[a] - x_j[a]` and
+/// gathers of both passes write them into `out` = (dx, dv): `dx[a][q] = ox[a] - x_j[a]` and
 /// `dv[a][q] = ov[a] - v_j[a]`. Each neighbour's position and velocity are read as one
 /// vector each (in 3D a 256-bit load that takes the next particle's first component along,
 /// unused; in 2D a 128-bit one) and four neighbours' rows turned into lanes. The same
@@ -106,23 +109,24 @@ pub(super) unsafe fn stress_and_correction<const D: usize, const GC: bool, const
 /// or `v` (its load would reach past the end).
 ///
 /// # Safety
-/// The CPU has AVX2; every index of `idx` is below the length of `x` and `v`.
+/// The CPU has AVX2; `largest` is the largest index of `idx` (the callers have it from
+/// their bound check), and below the length of `x` and `v`.
 #[inline]
 #[target_feature(enable = "avx2,avx")]
 pub(super) unsafe fn differences<const D: usize>(
     idx: &[u32],
+    largest: usize,
     ox: &[f64; D],
     ov: &[f64; D],
     x: &[[f64; D]],
     v: &[[f64; D]],
-    dx: &mut [[f64; super::momentum_energy::CHUNK]; D],
-    dv: &mut [[f64; super::momentum_energy::CHUNK]; D],
+    out: (&mut [Lane; D], &mut [Lane; D]),
 ) -> usize {
+    let (dx, dv) = out;
     let idx = &idx[..idx.len().min(super::momentum_energy::CHUNK)];
     let whole = idx.len() / 4 * 4;
     if D == 3 {
-        let top = idx.iter().fold(0u32, |m, &j| m.max(j)) as usize;
-        if whole == 0 || top + 1 >= x.len().min(v.len()) {
+        if whole == 0 || largest + 1 >= x.len().min(v.len()) {
             return 0;
         }
     } else if D != 2 {
@@ -166,8 +170,6 @@ unsafe fn component_lanes<const D: usize>(base: *const f64, j: &[usize; 4]) -> [
     }
 }
 
-type Lane = [f64; super::momentum_energy::CHUNK];
-
 /// Pass 2's h_ij, c_ij, rhobar_ij, rho_j and m_j (`out`, in that order) of the neighbours
 /// `idx`, for whole groups of four, from the records [h, c, rho, m] of `rec`
 /// (`Rates::neighbour_scalars`) and particle i's own [h, c, rho]: each record one
@@ -193,11 +195,8 @@ pub(super) unsafe fn scalars(
         _mm256_set1_pd(own[1]),
         _mm256_set1_pd(own[2]),
     );
-    let rp = rec.as_ptr() as *const f64;
     for q in (0..whole).step_by(4) {
-        let t = transpose4(std::array::from_fn(|k| {
-            _mm256_loadu_pd(rp.add(4 * *idx.get_unchecked(q + k) as usize))
-        }));
+        let t = record_lanes(rec, idx, q);
         let hm = _mm256_mul_pd(half, _mm256_add_pd(oh, t[0]));
         let cm = _mm256_mul_pd(half, _mm256_add_pd(oc, t[1]));
         let rm = _mm256_mul_pd(half, _mm256_add_pd(orho, t[2]));
@@ -208,6 +207,19 @@ pub(super) unsafe fn scalars(
         _mm256_storeu_pd(m.as_mut_ptr().add(q), t[3]);
     }
     whole
+}
+
+/// The records of neighbours `idx[q..q + 4]` as lanes: h, c, rho and m of the four.
+///
+/// # Safety
+/// AVX2; `q + 4 <= idx.len()`, and those indices below `rec.len()`.
+#[inline]
+#[target_feature(enable = "avx2,avx")]
+unsafe fn record_lanes(rec: &[[f64; 4]], idx: &[u32], q: usize) -> [__m256d; 4] {
+    let rp = rec.as_ptr() as *const f64;
+    transpose4(std::array::from_fn(|k| {
+        _mm256_loadu_pd(rp.add(4 * *idx.get_unchecked(q + k) as usize))
+    }))
 }
 
 /// Pass 1's h_ij, m_j and rho_j (`out`, in that order) of the neighbours `idx`, for whole
@@ -229,11 +241,8 @@ pub(super) unsafe fn scalars_pass1(
     let whole = idx.len() / 4 * 4;
     let half = _mm256_set1_pd(0.5);
     let oh = _mm256_set1_pd(own_h);
-    let rp = rec.as_ptr() as *const f64;
     for q in (0..whole).step_by(4) {
-        let t = transpose4(std::array::from_fn(|k| {
-            _mm256_loadu_pd(rp.add(4 * *idx.get_unchecked(q + k) as usize))
-        }));
+        let t = record_lanes(rec, idx, q);
         let hm = _mm256_mul_pd(half, _mm256_add_pd(oh, t[0]));
         _mm256_storeu_pd(h.as_mut_ptr().add(q), hm);
         _mm256_storeu_pd(m.as_mut_ptr().add(q), t[3]);
@@ -276,7 +285,8 @@ mod tests {
         let (ox, ov) = (x[3], v[5]);
         let (mut dx, mut dv) = ([[f64::NAN; CHUNK]; D], [[f64::NAN; CHUNK]; D]);
         // SAFETY: AVX2 checked by the caller; every index below n.
-        let done = unsafe { differences::<D>(&idx, &ox, &ov, &x, &v, &mut dx, &mut dv) };
+        let largest = *idx.iter().max().unwrap() as usize;
+        let done = unsafe { differences::<D>(&idx, largest, &ox, &ov, &x, &v, (&mut dx, &mut dv)) };
         assert!(done <= idx.len() && done % 4 == 0);
         for (q, &j) in idx.iter().enumerate().take(done) {
             for a in 0..D {

@@ -69,15 +69,8 @@ pub fn kinematics<const D: usize>(
     // The cubic spline in 2D and 3D on AVX-512: the pair loop in registers (see
     // `kinematics_avx512`; the same bits). Its gathers take i32 offsets.
     let cubic_wide = !dd && super::isa::cubic_avx512(&k, D) && D * bound < i32::MAX as usize;
-    // The neighbours' [h, c, rho, m] side by side for the AVX2 gather (not used by the
-    // register loops, nor by the portable lanes).
     let mut buffer = std::mem::take(&mut rates.neighbour_scalars);
-    let vector = super::isa::isa() != super::isa::Isa::Baseline && cfg!(target_arch = "x86_64");
-    let rec: &[[f64; 4]] = if vector && !cubic_wide && p.sound_speed.len() >= bound {
-        super::pack_scalars(p, bound, &mut buffer)
-    } else {
-        &[]
-    };
+    let rec = super::pack_scalars(p, bound, !cubic_wide, &mut buffer);
     let src = Src {
         x: &p.x,
         v: &p.v,
@@ -357,7 +350,13 @@ fn kernel_lanes<const D: usize, const GC: bool, const WS: bool>(
         // SAFETY: AVX2 (the instruction set in use has it); indices below src.bound.
         unsafe {
             super::gather_avx2::differences::<D>(
-                idx, &o.x, &o.v, src.x, src.v, &mut ln.x, &mut ln.v,
+                idx,
+                largest,
+                &o.x,
+                &o.v,
+                src.x,
+                src.v,
+                (&mut ln.x, &mut ln.v),
             )
         }
     } else {

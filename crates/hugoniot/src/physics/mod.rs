@@ -125,13 +125,21 @@ impl<const D: usize> Rates<D> {
 }
 
 /// `[h_j, c_j, rho_j, m_j]` for the first `len` particles into `out` (see
-/// `Rates::neighbour_scalars`), returned as records. Every slice read holds at least `len`
-/// values.
+/// `Rates::neighbour_scalars`), returned as records, where a pass's lane loops read them:
+/// on AVX2 and wider (`gather_avx2`) and where the pass runs in lanes (`lanes`: not its
+/// AVX-512 register loop). Elsewhere no records (empty): the gathers then read the
+/// particle arrays.
 pub(crate) fn pack_scalars<'a, const D: usize>(
     p: &crate::particles::Particles<D>,
     len: usize,
+    lanes: bool,
     out: &'a mut Vec<f64>,
 ) -> &'a [[f64; 4]] {
+    let vector = isa::isa() != isa::Isa::Baseline && cfg!(target_arch = "x86_64");
+    let arrays = [p.h.len(), p.sound_speed.len(), p.rho.len(), p.mass.len()];
+    if !(lanes && vector) || arrays.iter().any(|&a| a < len) {
+        return &[];
+    }
     use rayon::prelude::*;
     out.resize(4 * len, 0.0);
     let rec: &mut [[f64; 4]] = bytemuck::cast_slice_mut(&mut out[..4 * len]);

@@ -137,12 +137,13 @@ pub(super) struct Src<'a, const D: usize> {
 ///
 /// # Safety
 /// Every index in `idx` is below `src.bound`, the length of the shortest slice of `src`
-/// that the flags read (`lane_arithmetic` checks the chunk's largest index).
+/// that the flags read, and `largest` is the largest of them (`lane_arithmetic` checks it).
 #[inline(always)]
 unsafe fn gather<const D: usize, const GC: bool, const STR: bool>(
     o: &Own<D>,
     src: &Src<D>,
     idx: &[u32],
+    largest: usize,
     ln: &mut Lanes<D>,
 ) {
     let len = idx.len().min(CHUNK);
@@ -151,7 +152,15 @@ unsafe fn gather<const D: usize, const GC: bool, const STR: bool>(
     #[cfg(target_arch = "x86_64")]
     let moved = if super::isa::isa() != super::isa::Isa::Baseline {
         // SAFETY: AVX2 (the instruction set in use has it); indices below src.bound.
-        super::gather_avx2::differences::<D>(idx, &o.x, &o.v, src.x, src.v, &mut ln.x, &mut ln.v)
+        super::gather_avx2::differences::<D>(
+            idx,
+            largest,
+            &o.x,
+            &o.v,
+            src.x,
+            src.v,
+            (&mut ln.x, &mut ln.v),
+        )
     } else {
         0
     };
@@ -394,7 +403,7 @@ fn lane_arithmetic<
         src.bound
     );
     // SAFETY: every index of `idx` is below `src.bound`, the shortest slice read.
-    unsafe { gather::<D, GC, STR>(o, src, idx, ln) };
+    unsafe { gather::<D, GC, STR>(o, src, idx, top, ln) };
     let len = idx.len().min(CHUNK);
     let eta2 = eta * eta;
     for q in 0..len {
@@ -660,15 +669,8 @@ fn run<const D: usize, const GC: bool, const STR: bool, const KIN: bool, const X
         && !switched
         && prm.artificial_stress.is_none()
         && 9 * bound < i32::MAX as usize;
-    // The neighbours' [h, c, rho, m] side by side for the AVX2 gather (not used by the
-    // register loops, nor by the portable lanes).
     let mut buffer = std::mem::take(&mut rates.neighbour_scalars);
-    let vector = super::isa::isa() != super::isa::Isa::Baseline && cfg!(target_arch = "x86_64");
-    let rec: &[[f64; 4]] = if vector && !cubic_wide {
-        super::pack_scalars(p, bound, &mut buffer)
-    } else {
-        &[]
-    };
+    let rec = super::pack_scalars(p, bound, !cubic_wide, &mut buffer);
     let src = Src {
         rec,
         x: &p.x,
