@@ -239,6 +239,46 @@ pub fn kinematics<const D: usize>(
     rates.neighbour_scalars = buffer;
 }
 
+/// x_ij = x_i - x_j and v_ij = v_i - v_j of the neighbours `idx` (at most CHUNK) into
+/// lanes, for both passes' gathers: whole groups of four as vectors where AVX2 is at hand
+/// (`gather_avx2::differences`, the same values), the rest one by one.
+///
+/// # Safety
+/// Every index of `idx` is below the length of `x` and `v`; `largest` is the largest.
+#[inline(always)]
+pub(super) unsafe fn differences<const D: usize>(
+    xi: [f64; D],
+    vi: [f64; D],
+    x: &[[f64; D]],
+    v: &[[f64; D]],
+    idx: &[u32],
+    largest: usize,
+    out: (&mut [[f64; CHUNK]; D], &mut [[f64; CHUNK]; D]),
+) {
+    let (dx, dv) = out;
+    let len = idx.len().min(CHUNK);
+    #[cfg(target_arch = "x86_64")]
+    let moved = if len > 0 && super::isa::isa() != super::isa::Isa::Baseline {
+        // SAFETY: AVX2 (the instruction set in use has it); the caller's bounds.
+        super::gather_avx2::differences::<D>(idx, largest, &xi, &vi, x, v, (&mut *dx, &mut *dv))
+    } else {
+        0
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let moved = {
+        let _ = largest;
+        0
+    };
+    for q in moved..len {
+        let j = *idx.get_unchecked(q) as usize;
+        let (xj, vj) = (x.get_unchecked(j), v.get_unchecked(j));
+        for a in 0..D {
+            dx[a][q] = xi[a] - xj[a];
+            dv[a][q] = vi[a] - vj[a];
+        }
+    }
+}
+
 /// What pass 1 needs of particle i itself.
 pub(super) struct Own<const D: usize> {
     pub x: [f64; D],
@@ -343,38 +383,8 @@ fn kernel_lanes<const D: usize, const GC: bool, const WS: bool>(
         len == 0 || largest < src.bound,
         "neighbour index out of range"
     );
-    // x_ij and v_ij of whole groups of four neighbours as vectors where AVX2 is at hand
-    // (`gather_avx2::differences`: the same values), the rest one by one.
-    #[cfg(target_arch = "x86_64")]
-    let moved = if len > 0 && super::isa::isa() != super::isa::Isa::Baseline {
-        // SAFETY: AVX2 (the instruction set in use has it); indices below src.bound.
-        unsafe {
-            super::gather_avx2::differences::<D>(
-                idx,
-                largest,
-                &o.x,
-                &o.v,
-                src.x,
-                src.v,
-                (&mut ln.x, &mut ln.v),
-            )
-        }
-    } else {
-        0
-    };
-    #[cfg(not(target_arch = "x86_64"))]
-    let moved = 0;
-    for (q, &j) in idx.iter().enumerate().skip(moved) {
-        let j = j as usize;
-        // SAFETY: j <= largest < src.bound, the length of every slice read here.
-        unsafe {
-            let (xj, vj) = (src.x.get_unchecked(j), src.v.get_unchecked(j));
-            for a in 0..D {
-                ln.x[a][q] = o.x[a] - xj[a];
-                ln.v[a][q] = o.v[a] - vj[a];
-            }
-        }
-    }
+    // SAFETY: every index below src.bound (checked above), the length of x and v.
+    unsafe { differences(o.x, o.v, src.x, src.v, idx, largest, (&mut ln.x, &mut ln.v)) };
     // h, m and rho of whole groups of four from the packed records where they are built
     // (AVX2: `gather_avx2::scalars_pass1`, the same values), the rest one by one.
     #[cfg(target_arch = "x86_64")]

@@ -147,33 +147,7 @@ unsafe fn gather<const D: usize, const GC: bool, const STR: bool>(
     ln: &mut Lanes<D>,
 ) {
     let len = idx.len().min(CHUNK);
-    // x_ij and v_ij of whole groups of four neighbours as vectors where AVX2 is at hand
-    // (`gather_avx2::differences`: the same values), the rest one by one.
-    #[cfg(target_arch = "x86_64")]
-    let moved = if super::isa::isa() != super::isa::Isa::Baseline {
-        // SAFETY: AVX2 (the instruction set in use has it); indices below src.bound.
-        super::gather_avx2::differences::<D>(
-            idx,
-            largest,
-            &o.x,
-            &o.v,
-            src.x,
-            src.v,
-            (&mut ln.x, &mut ln.v),
-        )
-    } else {
-        0
-    };
-    #[cfg(not(target_arch = "x86_64"))]
-    let moved = 0;
-    for q in moved..len {
-        let j = *idx.get_unchecked(q) as usize;
-        let (xj, vj) = (src.x.get_unchecked(j), src.v.get_unchecked(j));
-        for a in 0..D {
-            ln.x[a][q] = o.x[a] - xj[a];
-            ln.v[a][q] = o.v[a] - vj[a];
-        }
-    }
+    super::kinematics::differences(o.x, o.v, src.x, src.v, idx, largest, (&mut ln.x, &mut ln.v));
     // h, c, rho and m of whole groups of four from the packed records where they are
     // built (AVX2: `gather_avx2::scalars`, the same values), the rest one by one.
     #[cfg(target_arch = "x86_64")]
