@@ -655,8 +655,9 @@ fn print_summary(s: &RunSummary) {
     println!("  particle-steps/s    {:.3e}", s.particle_steps_per_second);
     println!("  mean neighbours     {:.1}", s.mean_neighbours);
     println!(
-        "  neighbour searches  {} (the other steps reused the Verlet skin's candidates)",
-        s.neighbour_searches
+        "  neighbour searches  {} of every list; {} lists searched again one by one \
+         (the other steps reused the lists or the Verlet skin's candidates)",
+        s.neighbour_searches, s.neighbour_lists_refreshed
     );
     println!(
         "  pair passes         {}",

@@ -168,6 +168,9 @@ pub struct RunSummary {
     /// Neighbour searches of the cells in this process (the other steps filtered the
     /// candidates of the Verlet skin), with the one at t = 0 or at the resume.
     pub neighbour_searches: u64,
+    /// Lists searched again one by one, where the material deformed, on the steps without
+    /// a search of every list (`NeighborList::refresh`).
+    pub neighbour_lists_refreshed: u64,
     /// Pass 1 and pass 2 ran in one loop over the neighbours (`Simulation::fused_passes`):
     /// the stage times then hold both in pass 2.
     pub fused_passes: bool,
@@ -988,6 +991,7 @@ fn run_dim<const D: usize>(
         mean_neighbours: mean_nb,
         pair_interactions_per_second: pss * mean_nb,
         neighbour_searches: sim.neighbors.update_counts().1,
+        neighbour_lists_refreshed: sim.neighbors.refreshed_count(),
         fused_passes: sim.fused_passes(),
         energy_error: ctr.energy_error,
         max_pressure: ctr.extremes[0],
@@ -1020,6 +1024,7 @@ fn summary_json(sc: &crate::scenario::Scenario, s: &RunSummary) -> serde_json::V
         "mean_neighbours": s.mean_neighbours,
         "pair_interactions_per_second": s.pair_interactions_per_second,
         "neighbour_searches": s.neighbour_searches,
+        "neighbour_lists_refreshed": s.neighbour_lists_refreshed,
         "fused_passes": s.fused_passes,
         "energy_error": s.energy_error,
         "max_pressure": s.max_pressure,

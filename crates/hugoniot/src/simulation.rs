@@ -14,6 +14,13 @@ use crate::strength::{self, StrengthState};
 use crate::timing::{Lap, StageTimes};
 use rayon::prelude::*;
 
+/// The margin of lists searched again particle by particle (`NeighborList::refresh`), as
+/// a share of the Verlet skin: with the default skin of 0.1, 0.005 of the support, so the
+/// lists hold 1.5% more pairs in 3D. On impact-3d a smaller margin makes more lists stale
+/// each step (2.9% of them at 0.005, 21% at 1e-9 of the support), a larger one longer
+/// lists.
+const REFRESH_MARGIN: f64 = 0.05;
+
 /// A particle whose state stopped being finite or physical.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Instability {
@@ -341,8 +348,16 @@ impl<const D: usize> Simulation<D> {
         // The search's scratch and the passes' neighbour records share one buffer.
         let records = std::mem::take(&mut self.rates.neighbour_scalars);
         self.neighbors.return_scratch(records);
-        self.neighbors
-            .update(&self.particles.x, &self.particles.h, n, skin);
+        if skin == 0.0 && self.neighbour_skin > 0.0 && self.particles.len() == n {
+            // No skin of the whole body lasts (its velocities are too spread), and there
+            // are no ghosts: the lists are searched again only where the material deforms.
+            let margin = REFRESH_MARGIN * self.neighbour_skin * range;
+            self.neighbors
+                .refresh(&self.particles.x[..n], &self.particles.h[..n], margin);
+        } else {
+            self.neighbors
+                .update(&self.particles.x, &self.particles.h, n, skin);
+        }
         self.rates.neighbour_scalars = self.neighbors.lend_scratch();
         self.stage_times.neighbours += clock.lap();
         if self.fused {

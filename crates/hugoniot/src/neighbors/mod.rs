@@ -16,6 +16,7 @@ use rayon::prelude::*;
 mod pick;
 #[cfg(target_arch = "x86_64")]
 mod pick_avx2;
+mod refresh;
 
 /// Which packed pick the search and the skin's filter use, if any: `pick` (AVX-512
 /// compress) or `pick_avx2` (a byte shuffle), by the instruction set the pair loops use
@@ -358,11 +359,15 @@ pub struct NeighborList {
     n: usize,
     /// The candidate lists `update` filters, when it keeps a skin.
     skin: Option<Box<Skin>>,
+    /// The lists' state between `refresh` calls, when they serve particle by particle.
+    local: Option<Box<refresh::Local>>,
     /// Updates, those that searched the cells, and those that filtered a skin's
     /// candidates (statistics; an update with a skin that did neither kept its lists).
     updates: u64,
     searches: u64,
     filters: u64,
+    /// The lists that `refresh` searched again one by one (statistics).
+    refreshed: u64,
 }
 
 /// A Verlet skin, in two layers. The candidates: the pairs within the support plus
@@ -473,6 +478,12 @@ impl NeighborList {
         self.filters
     }
 
+    /// How many lists `refresh` searched again one by one (not counting its searches of
+    /// every list, which `update_counts` has).
+    pub fn refreshed_count(&self) -> u64 {
+        self.refreshed
+    }
+
     /// Number of particles with a list.
     pub fn len(&self) -> usize {
         self.n
@@ -535,6 +546,110 @@ impl NeighborList {
         self.rebuild_rows(&grid, x, h, delta);
     }
 
+    /// The lists of the n particles of `x` (no ghosts), each searched again only where
+    /// its particle's surroundings deformed since its last search (see `refresh.rs`). A
+    /// list holds the pairs within the support plus `margin` at its search, and serves
+    /// while no particle can have come closer to it than that margin allows; the others
+    /// are searched again at these positions. A pair beyond the support adds exactly
+    /// nothing to any sum (see `Skin`), so the physics is that of exact lists.
+    ///
+    /// All lists are searched, with `margin`, on the first call, after any other update,
+    /// where the coarse grid of the bound would be too large, and where more than half of
+    /// them would be searched anyway; until then the margin of that search stays. Each
+    /// list depends on the positions at its own search: a checkpoint keeps the lists
+    /// themselves (`transfer`). Returns how many lists were searched.
+    pub fn refresh<const D: usize>(&mut self, x: &[[f64; D]], h: &[f64], margin: f64) -> usize {
+        let n = x.len().min(h.len());
+        let (x, h) = (&x[..n], &h[..n]);
+        self.updates += 1;
+        if let Some(sk) = self.skin.as_mut() {
+            // The lists are no longer those of the skin's reference.
+            sk.inner = 0.0;
+        }
+        let mut local = self.local.take().unwrap_or_default();
+        let stale = if self.n == n && local.fits::<D>(n) {
+            local.advance(x, h)
+        } else {
+            None
+        };
+        let searched = match stale {
+            Some(0) => 0,
+            Some(k) if 2 * k <= n => {
+                self.search_stale(x, h, &mut local);
+                self.refreshed += k as u64;
+                k
+            }
+            _ => {
+                self.rebuild_with(x, h, n, margin.max(0.0));
+                local.restart(x, h, margin.max(0.0));
+                let largest = self.blocks.iter().map(Vec::len).max().unwrap_or(0);
+                local.size_spares(largest + largest / 8 + 64);
+                self.searches += 1;
+                n
+            }
+        };
+        self.local = Some(local);
+        searched
+    }
+
+    /// Search again, at (x, h) and with the margin of `local`, the lists that `local` has
+    /// stale, and clear their sums; a block of lists without one stays as it is.
+    fn search_stale<const D: usize>(
+        &mut self,
+        x: &[[f64; D]],
+        h: &[f64],
+        local: &mut refresh::Local,
+    ) {
+        let n = self.n;
+        let delta = local.margin;
+        let h_max = h.iter().cloned().fold(0.0f64, f64::max);
+        let cell = (0.5 * (SUPPORT * h_max + delta)).max(f64::MIN_POSITIVE);
+        let grid = CellGrid::pooled(x, cell, 2);
+        let col = self.sort_columns(&grid, x, h);
+        let rows = Rows::new(&grid, &self.sorted, col);
+        let block = 1usize << self.shift;
+        let loc = &*local;
+        let spares = &local.spares;
+        self.blocks
+            .par_iter_mut()
+            .zip(self.starts.par_chunks_mut(block + 1))
+            .enumerate()
+            .for_each(|(b, (idx, starts))| {
+                let first = b * block;
+                let last = ((b + 1) * block).min(n);
+                if !(first..last).any(|i| loc.stale(i)) {
+                    return;
+                }
+                let mut rc = Pooled::take(|| Box::new(RowCache::default()));
+                rc.reset();
+                // This thread's spare buffer (sized at the last search of every list).
+                let slot = rayon::current_thread_index().unwrap_or(0) % spares.len().max(1);
+                let mut guard = spares
+                    .get(slot)
+                    .map(|m| m.lock().unwrap_or_else(|e| e.into_inner()));
+                let mut own = Vec::new();
+                let out: &mut Vec<u32> = match guard.as_mut() {
+                    Some(g) => g,
+                    None => &mut own,
+                };
+                out.clear();
+                for i in first..last {
+                    let (a, e) = (starts[i - first] as usize, starts[i - first + 1] as usize);
+                    starts[i - first] = out.len() as u32;
+                    if loc.stale(i) {
+                        rows.pick(&mut rc, x, h, i, delta, out);
+                    } else {
+                        out.extend_from_slice(&idx[a..e]);
+                    }
+                }
+                starts[last - first] = out.len() as u32;
+                // Copied back, so that each block keeps its own buffer (and its room).
+                idx.clear();
+                idx.extend_from_slice(out);
+            });
+        local.clear_stale();
+    }
+
     /// `rebuild` over a cell grid. Positions and h are first copied in the grid's cell
     /// order (structure of arrays), so each row of candidate cells is a contiguous range:
     /// the distance test of a whole row runs as one vectorised loop into a mask, and the
@@ -546,92 +661,47 @@ impl NeighborList {
         h: &[f64],
         delta: f64,
     ) {
-        let members = grid.members();
-        let n = members.len();
-        // Each column padded with LANES entries far away, so that the mask of a row can
-        // always run over whole vectors.
-        let col = n + LANES;
-        self.sorted.resize((D + 1) * col, 0.0);
-        {
-            let (pos, hs) = self.sorted.split_at_mut(D * col);
-            for (c, column) in pos.chunks_mut(col).enumerate() {
-                column[..n]
-                    .par_iter_mut()
-                    .zip(members.par_iter())
-                    .with_min_len(crate::parallel::LIGHT)
-                    .for_each(|(v, &j)| *v = x[j as usize][c]);
-                column[n..].fill(f64::INFINITY);
-            }
-            hs[..n]
-                .par_iter_mut()
-                .zip(members.par_iter())
-                .with_min_len(crate::parallel::LIGHT)
-                .for_each(|(v, &j)| *v = h[j as usize]);
-            hs[n..].fill(0.0);
-        }
-        let sorted = &self.sorted;
-        let pos: [&[f64]; D] = std::array::from_fn(|c| &sorted[c * col..(c + 1) * col]);
-        let hs = &sorted[D * col..(D + 1) * col];
-        let n_query = self.n;
+        let col = self.sort_columns(grid, x, h);
+        let rows = Rows::new(grid, &self.sorted, col);
         let (blocks, starts, shift) = (&mut self.blocks, &mut self.starts, &mut self.shift);
-        let packed = packed_pick();
         fill(
             blocks,
             starts,
             shift,
-            n_query,
-            |rc: &mut RowCache, i, idx| {
-                let xi = x[i];
-                let hi = h[i];
-                // Particles in index order mostly follow each other through a cell, so the rows
-                // of the last one are usually still right.
-                let key = grid.cell_key(&xi);
-                if key != rc.cell || rc.ranges.is_empty() {
-                    grid.candidate_ranges(&xi, &mut rc.ranges);
-                    rc.cell = key;
-                }
-                #[cfg(target_arch = "x86_64")]
-                match packed {
-                    // SAFETY: `packed_pick` saw the instruction set and POPCNT; the ranges
-                    // index `members`, and the columns are longer still.
-                    Pick::Avx512 => {
-                        unsafe {
-                            pick::rows::<D>(
-                                &xi, hi, delta, &pos, hs, members, &rc.ranges, i as u32, idx,
-                            )
-                        };
-                        return;
-                    }
-                    Pick::Avx2 => {
-                        unsafe {
-                            pick_avx2::rows::<D>(
-                                &xi, hi, delta, &pos, hs, members, &rc.ranges, i as u32, idx,
-                            )
-                        };
-                        return;
-                    }
-                    Pick::Portable => {}
-                }
-                let total: usize = rc
-                    .ranges
-                    .iter()
-                    .map(|&(lo, hi)| (hi - lo).div_ceil(LANES) * LANES)
-                    .sum();
-                rc.keep.resize(total, 0);
-                mask_isa::<D>(&xi, hi, delta, &pos, hs, &rc.ranges, &mut rc.keep);
-                let mut end = idx.len();
-                idx.resize(end + total, 0);
-                let mut o = 0;
-                for &(lo, hi_end) in &rc.ranges {
-                    for (&j, &k) in members[lo..hi_end].iter().zip(&rc.keep[o..]) {
-                        idx[end] = j;
-                        end += (k & (j != i as u32) as u8) as usize;
-                    }
-                    o += (hi_end - lo).div_ceil(LANES) * LANES;
-                }
-                idx.truncate(end);
-            },
+            self.n,
+            |rc: &mut RowCache, i, idx| rows.pick(rc, x, h, i, delta, idx),
         );
+    }
+
+    /// Copy the positions and h into `sorted` in the grid's cell order, one column each
+    /// (structure of arrays), each padded with LANES entries far away so that the mask of
+    /// a row can always run over whole vectors. Returns the columns' length.
+    fn sort_columns<const D: usize>(
+        &mut self,
+        grid: &CellGrid<D>,
+        x: &[[f64; D]],
+        h: &[f64],
+    ) -> usize {
+        let members = grid.members();
+        let n = members.len();
+        let col = n + LANES;
+        self.sorted.resize((D + 1) * col, 0.0);
+        let (pos, hs) = self.sorted.split_at_mut(D * col);
+        for (c, column) in pos.chunks_mut(col).enumerate() {
+            column[..n]
+                .par_iter_mut()
+                .zip(members.par_iter())
+                .with_min_len(crate::parallel::LIGHT)
+                .for_each(|(v, &j)| *v = x[j as usize][c]);
+            column[n..].fill(f64::INFINITY);
+        }
+        hs[..n]
+            .par_iter_mut()
+            .zip(members.par_iter())
+            .with_min_len(crate::parallel::LIGHT)
+            .for_each(|(v, &j)| *v = h[j as usize]);
+        hs[n..].fill(0.0);
+        col
     }
 
     /// The lists of `rebuild`, or more, through a Verlet skin of `skin` times the largest
@@ -657,6 +727,10 @@ impl NeighborList {
         skin: f64,
     ) -> bool {
         self.updates += 1;
+        // The lists found here do not follow `refresh`'s sums (their buffers stay).
+        if let Some(l) = self.local.as_mut() {
+            l.forget();
+        }
         if skin.is_nan() || skin <= 0.0 {
             // Candidates found earlier stay: they may serve again when the skin does; the
             // lists are new (exact).
@@ -724,7 +798,10 @@ impl NeighborList {
 
     /// Write or read the lists' reference (checkpoints; see `Skin`): the positions and h
     /// at the lists' filter and their margin, or nothing (a margin of 0) when the lists
-    /// are exact. Read, the next `update` finds the same lists again from it.
+    /// are exact. Read, the next `update` finds the same lists again from it. Where the
+    /// lists serve particle by particle (`refresh`), each depends on the positions at its
+    /// own search: then the lists themselves, with `refresh`'s sums, margin and last
+    /// positions, so that the next `refresh` goes on as the run would have.
     pub fn transfer(&mut self, c: &mut impl crate::checkpoint::Codec) {
         let sk = self.skin.get_or_insert_with(Default::default);
         c.val(&mut sk.inner);
@@ -736,6 +813,54 @@ impl NeighborList {
             self.n = 0;
             sk.lists = NeighborList::default();
         }
+        let mut kept = usize::from(
+            self.local
+                .as_ref()
+                .is_some_and(|l| self.n > 0 && l.moved.len() == self.n),
+        );
+        c.usize(&mut kept);
+        if kept == 1 {
+            let local = self.local.get_or_insert_with(Default::default);
+            c.val(&mut local.margin);
+            c.vec(&mut local.moved);
+            c.vec(&mut local.x_prev);
+            c.vec(&mut local.h_prev);
+            c.usize(&mut self.n);
+            let mut shift = self.shift as usize;
+            c.usize(&mut shift);
+            self.shift = shift as u32;
+            c.vec(&mut self.starts);
+            c.nested(&mut self.blocks);
+            if c.reading() && !self.well_formed() {
+                // A damaged checkpoint (its checksum is tested first): search again.
+                self.local = None;
+                self.n = 0;
+            }
+        } else if c.reading() {
+            self.local = None;
+        }
+    }
+
+    /// Whether the blocks and starts hold n lists of indices below n, the layout `of`
+    /// reads, with `refresh`'s state of as many particles.
+    fn well_formed(&self) -> bool {
+        let n = self.n;
+        if self.shift > 31 || self.local.as_ref().is_none_or(|l| l.moved.len() != n) {
+            return false;
+        }
+        let block = 1usize << self.shift;
+        let nblocks = n.div_ceil(block);
+        if self.blocks.len() != nblocks || self.starts.len() != n + nblocks {
+            return false;
+        }
+        (0..nblocks).all(|b| {
+            let last = ((b + 1) * block).min(n);
+            let st = &self.starts[b * (block + 1)..last + b + 1];
+            let buf = &self.blocks[b];
+            st.windows(2).all(|w| w[0] <= w[1])
+                && st.last().is_some_and(|&e| e as usize <= buf.len())
+                && buf.iter().all(|&j| (j as usize) < n)
+        })
     }
 
     /// Sort every particle's list by index.
@@ -822,9 +947,11 @@ impl NeighborList {
             shift,
             n,
             skin: None,
+            local: None,
             updates: 0,
             searches: 0,
             filters: 0,
+            refreshed: 0,
         };
         for (b, chunk) in lists.chunks(block).enumerate() {
             for l in chunk {
@@ -847,6 +974,91 @@ impl NeighborList {
             })
             .collect();
         Self::from_lists(&lists)
+    }
+}
+
+/// A search's grid with the positions and h in its cell order (`sort_columns`): the
+/// candidates of each row of cells are a contiguous range, so the distance test of a whole
+/// row runs as one vectorised loop, and the neighbours are then picked out without a
+/// branch.
+struct Rows<'a, const D: usize> {
+    grid: &'a CellGrid<D>,
+    pos: [&'a [f64]; D],
+    hs: &'a [f64],
+    packed: Pick,
+}
+
+impl<'a, const D: usize> Rows<'a, D> {
+    fn new(grid: &'a CellGrid<D>, sorted: &'a [f64], col: usize) -> Self {
+        Rows {
+            grid,
+            pos: std::array::from_fn(|c| &sorted[c * col..(c + 1) * col]),
+            hs: &sorted[D * col..(D + 1) * col],
+            packed: packed_pick(),
+        }
+    }
+
+    /// Append to `idx` the particles within the support plus `delta` of particle i, in
+    /// cell order (then index order in a cell).
+    #[inline]
+    fn pick(
+        &self,
+        rc: &mut RowCache,
+        x: &[[f64; D]],
+        h: &[f64],
+        i: usize,
+        delta: f64,
+        idx: &mut Vec<u32>,
+    ) {
+        let (grid, pos, hs) = (self.grid, &self.pos, self.hs);
+        let members = grid.members();
+        let xi = x[i];
+        let hi = h[i];
+        // Particles in index order mostly follow each other through a cell, so the rows
+        // of the last one are usually still right.
+        let key = grid.cell_key(&xi);
+        if key != rc.cell || rc.ranges.is_empty() {
+            grid.candidate_ranges(&xi, &mut rc.ranges);
+            rc.cell = key;
+        }
+        #[cfg(target_arch = "x86_64")]
+        match self.packed {
+            // SAFETY: `packed_pick` saw the instruction set and POPCNT; the ranges
+            // index `members`, and the columns are longer still.
+            Pick::Avx512 => {
+                unsafe {
+                    pick::rows::<D>(&xi, hi, delta, pos, hs, members, &rc.ranges, i as u32, idx)
+                };
+                return;
+            }
+            Pick::Avx2 => {
+                unsafe {
+                    pick_avx2::rows::<D>(
+                        &xi, hi, delta, pos, hs, members, &rc.ranges, i as u32, idx,
+                    )
+                };
+                return;
+            }
+            Pick::Portable => {}
+        }
+        let total: usize = rc
+            .ranges
+            .iter()
+            .map(|&(lo, hi)| (hi - lo).div_ceil(LANES) * LANES)
+            .sum();
+        rc.keep.resize(total, 0);
+        mask_isa::<D>(&xi, hi, delta, pos, hs, &rc.ranges, &mut rc.keep);
+        let mut end = idx.len();
+        idx.resize(end + total, 0);
+        let mut o = 0;
+        for &(lo, hi_end) in &rc.ranges {
+            for (&j, &k) in members[lo..hi_end].iter().zip(&rc.keep[o..]) {
+                idx[end] = j;
+                end += (k & (j != i as u32) as u8) as usize;
+            }
+            o += (hi_end - lo).div_ceil(LANES) * LANES;
+        }
+        idx.truncate(end);
     }
 }
 
@@ -1135,6 +1347,72 @@ mod tests {
         check::<1>();
         check::<2>();
         check::<3>();
+    }
+
+    /// Lists refreshed particle by particle through a flow that moves one half of the
+    /// cloud as a whole and shears, compresses and swells (h grows) the other: after every
+    /// step each list holds every pair within the support, once, and not its particle;
+    /// most lists serve many steps, and the steps that search some search not all.
+    fn refresh_check<const D: usize>() {
+        let n = 900;
+        let (mut x, mut h, _) = cloud::<D>(n, 11 + D as u64, 0.03, 0.02);
+        let support = SUPPORT * 0.05;
+        let margin = 0.02 * support;
+        let mut nl = NeighborList::default();
+        let (mut searched, mut partial) = (0, 0);
+        let steps = 60;
+        for step in 0..steps {
+            let searched_now = nl.refresh(&x, &h, margin);
+            searched += searched_now;
+            partial += usize::from(searched_now > 0 && searched_now < n);
+            let exact = NeighborList::brute_force(&x, &h, n);
+            for i in 0..n {
+                let mut got = nl.of(i).to_vec();
+                got.sort_unstable();
+                let len = got.len();
+                got.dedup();
+                assert_eq!(
+                    got.len(),
+                    len,
+                    "particle {i} in {D}D, step {step}: a pair twice"
+                );
+                assert!(!got.contains(&(i as u32)), "particle {i} lists itself");
+                for &j in exact.of(i) {
+                    assert!(
+                        got.binary_search(&j).is_ok(),
+                        "{D}D, step {step}: particle {i} lost neighbour {j}"
+                    );
+                }
+            }
+            // The flow: x_0 > 0.5 moves as a whole towards the rest; between 0.25 and 0.5
+            // a shear along the last axis and a compression along the first; below 0.25
+            // the particles stay where they are and their h grows.
+            let t = step as f64;
+            for (p, hp) in x.iter_mut().zip(h.iter_mut()) {
+                if p[0] > 0.5 {
+                    p[0] -= 1e-3;
+                    p[D - 1] += 5e-4;
+                } else if p[0] > 0.25 {
+                    let s = (0.5 - p[0]) * (1.0 + (0.3 * t).sin());
+                    p[D - 1] += 2e-3 * s;
+                    p[0] -= 1e-3 * (p[0] - 0.25);
+                } else {
+                    *hp *= 1.0 + 2e-3 * (1.0 + (0.2 * t).cos());
+                }
+            }
+        }
+        assert!(partial > 0, "{D}D: no step searched only some lists");
+        assert!(
+            searched < n * steps / 3,
+            "{D}D: {searched} lists searched in {steps} steps of {n}"
+        );
+    }
+
+    #[test]
+    fn refreshed_lists_hold_every_pair_within_the_support() {
+        refresh_check::<1>();
+        refresh_check::<2>();
+        refresh_check::<3>();
     }
 
     #[test]

@@ -106,7 +106,7 @@ fn assert_same_outputs(a: &Path, b: &Path) {
 
 /// Run `text` to the end in `full`; in `part`, stop after `stop` steps (an interrupt),
 /// then resume; the outputs must be the same bytes.
-fn stop_and_resume_matches(text: &str, stop: u64) {
+fn stop_and_resume_matches(text: &str, stop: u64) -> hugoniot::run::RunSummary {
     let loaded = load(text);
     let full = tempfile::tempdir().unwrap();
     let part = tempfile::tempdir().unwrap();
@@ -140,6 +140,7 @@ fn stop_and_resume_matches(text: &str, stop: u64) {
     assert_eq!(resumed.energy_error.to_bits(), done.energy_error.to_bits());
     assert_eq!(resumed.metrics, done.metrics);
     assert_same_outputs(full.path(), part.path());
+    done
 }
 
 #[test]
@@ -187,6 +188,28 @@ spacing = 4.0e-4",
 #[test]
 fn resumed_impact_with_skin_lists_is_bitwise_identical() {
     stop_and_resume_matches(&skin_bars(), 200);
+}
+
+/// The bench's 3D impact (a sphere at 1 km/s on a plate) at 1 mm, 72 steps: its velocities
+/// are too spread for a skin of the whole body, so the lists are searched again only where
+/// the material deforms (`NeighborList::refresh`), and each depends on the positions at its
+/// own search. A checkpoint keeps the lists themselves: stopped at step 30, lists searched
+/// anew there would hold other pairs beyond the support.
+#[test]
+fn resumed_3d_impact_with_refreshed_lists_is_bitwise_identical() {
+    let t = replace(
+        &example("bench_impact_3d"),
+        "spacing = 2.5e-4",
+        "spacing = 1.0e-3",
+    );
+    let t = replace(&t, "end = 5.0e-6", "end = 4.0e-6");
+    let done = stop_and_resume_matches(&t, 30);
+    assert!(
+        done.neighbour_searches * 4 < done.steps,
+        "{} searches of every list in {} steps",
+        done.neighbour_searches,
+        done.steps
+    );
 }
 
 #[test]
