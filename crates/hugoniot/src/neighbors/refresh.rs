@@ -21,46 +21,87 @@
 
 use crate::kernel::SUPPORT;
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicU32, Ordering::Relaxed};
 
 /// Lists whose sum is within this share of the margin still serve: the bound is a sum of
 /// rounded terms, the distance test of the search rounds too.
 const ROUNDING: f64 = 1e-9;
 
-/// The displacements and the largest growth of h of the particles in one coarse cell, or,
-/// after `Local::advance`'s union, in the 3^D cells around it.
-#[derive(Debug, Clone, Copy)]
-struct CellBox {
-    lo: [f64; 3],
-    hi: [f64; 3],
-    grow: f64,
+/// The nearest f32 at or above v (the bounds are kept in f32 to save memory, always
+/// rounded outward).
+#[inline]
+fn up(v: f64) -> f32 {
+    let f = v as f32;
+    if (f as f64) < v {
+        f.next_up()
+    } else {
+        f
+    }
 }
 
-impl CellBox {
-    const EMPTY: CellBox = CellBox {
-        lo: [f64::INFINITY; 3],
-        hi: [f64::NEG_INFINITY; 3],
-        grow: 0.0,
-    };
-
-    #[inline]
-    fn union(a: &CellBox, b: &CellBox) -> CellBox {
-        CellBox {
-            lo: std::array::from_fn(|k| a.lo[k].min(b.lo[k])),
-            hi: std::array::from_fn(|k| a.hi[k].max(b.hi[k])),
-            grow: a.grow.max(b.grow),
-        }
+/// The nearest f32 at or below v.
+#[inline]
+fn down(v: f64) -> f32 {
+    let f = v as f32;
+    if (f as f64) > v {
+        f.next_down()
+    } else {
+        f
     }
+}
 
-    /// How much closer two particles of the box can have come in the step.
-    #[inline]
-    fn bound<const D: usize>(&self) -> f64 {
-        let mut d2 = 0.0;
-        for k in 0..D {
-            let w = (self.hi[k] - self.lo[k]).max(0.0);
-            d2 += w * w;
-        }
-        d2.sqrt() + SUPPORT * self.grow.max(0.0)
+/// An f32 as a u32 in the same order (for the atomic minima and maxima of `advance`).
+#[inline]
+const fn key(f: f32) -> u32 {
+    let b = f.to_bits();
+    if b & 0x8000_0000 != 0 {
+        !b
+    } else {
+        b | 0x8000_0000
     }
+}
+
+/// The f32 of a `key`.
+#[inline]
+fn value(k: u32) -> f32 {
+    f32::from_bits(if k & 0x8000_0000 != 0 {
+        k & 0x7fff_ffff
+    } else {
+        !k
+    })
+}
+
+/// The displacements and the largest growth of h of the particles in one coarse cell, or,
+/// after `Local::advance`'s union, in the 3^D cells around it: in f32 rounded outward, as
+/// `key`s: the lowest displacement along each axis, the highest, the largest growth.
+type CellBox = [u32; 7];
+
+const EMPTY: CellBox = {
+    let (lo, hi) = (key(f32::INFINITY), key(f32::NEG_INFINITY));
+    // (The growth starts from 0: only a growth adds to the bound.)
+    [lo, lo, lo, hi, hi, hi, key(0.0)]
+};
+
+#[inline]
+fn union(a: &CellBox, b: &CellBox) -> CellBox {
+    std::array::from_fn(|k| {
+        if k < 3 {
+            a[k].min(b[k])
+        } else {
+            a[k].max(b[k])
+        }
+    })
+}
+
+/// How much closer two particles of the box can have come in the step.
+#[inline]
+fn bound<const D: usize>(b: &CellBox) -> f64 {
+    let mut d2 = 0.0;
+    for k in 0..D {
+        let w = (value(b[3 + k]) as f64 - value(b[k]) as f64).max(0.0);
+        d2 += w * w;
+    }
+    d2.sqrt() + SUPPORT * (value(b[6]) as f64).max(0.0)
 }
 
 /// What `NeighborList::refresh` keeps between steps.
@@ -69,13 +110,16 @@ pub(super) struct Local {
     /// The lists' margin beyond the support (a length), fixed from one full search to the
     /// next.
     pub margin: f64,
-    /// Per particle, the sum of the bounds since its list was searched.
-    pub moved: Vec<f64>,
-    /// Positions (D a particle) and h at the last update.
-    pub x_prev: Vec<f64>,
-    pub h_prev: Vec<f64>,
-    /// The coarse cells (scratch of `advance`).
-    boxes: Vec<CellBox>,
+    /// Per particle, the sum of the bounds since its list was searched (rounded up to
+    /// f32).
+    pub moved: Vec<f32>,
+    /// Positions (D a particle, rounded to the nearest f32: `advance` adds what that
+    /// rounding can hide to its bound) and h (rounded down to f32, so that a growth is
+    /// never underestimated) at the last update.
+    pub x_prev: Vec<f32>,
+    pub h_prev: Vec<f32>,
+    /// The coarse cells (scratch of `advance`), filled by all threads at once.
+    boxes: Vec<[AtomicU32; 7]>,
     /// One buffer a worker thread, for the blocks of lists searched again
     /// (`NeighborList::search_stale`): sized at each search of every list, so that the
     /// steps between allocate nothing.
@@ -111,9 +155,9 @@ impl Local {
         self.moved.clear();
         self.moved.resize(x.len(), 0.0);
         self.x_prev.clear();
-        self.x_prev.extend(x.iter().flatten());
+        self.x_prev.extend(x.iter().flatten().map(|&v| v as f32));
         self.h_prev.clear();
-        self.h_prev.extend_from_slice(h);
+        self.h_prev.extend(h.iter().map(|&v| down(v)));
         // The cells' room now, so that the steps until the next search of every list
         // allocate nothing.
         if let Some((.., total)) = self.coarse(x, h) {
@@ -146,7 +190,7 @@ impl Local {
     /// Whether particle i's list must be searched again.
     #[inline]
     pub fn stale(&self, i: usize) -> bool {
-        self.moved[i] > self.margin * (1.0 - ROUNDING)
+        self.moved[i] as f64 > self.margin * (1.0 - ROUNDING)
     }
 
     /// Clear the sums of the stale lists (searched again).
@@ -156,7 +200,7 @@ impl Local {
             .par_iter_mut()
             .with_min_len(crate::parallel::LIGHT)
             .for_each(|m| {
-                if *m > threshold {
+                if *m as f64 > threshold {
                     *m = 0.0;
                 }
             });
@@ -238,26 +282,45 @@ impl Local {
             }
             c
         };
-        // Each cell's box: one pass in particle order (a few ns a particle).
+        // Each cell's box, by all threads at once: a value is written only where it widens
+        // the box, which most do not.
         self.boxes.clear();
         if self.boxes.capacity() < total {
             // (Room for the box of the particles to grow a little.)
             self.boxes.reserve(total + total / 8);
         }
-        self.boxes.resize(total, CellBox::EMPTY);
-        let mut finite = true;
-        for (i, p) in x.iter().enumerate() {
-            let b = &mut self.boxes[cell_of(p)];
-            for k in 0..D {
-                let d = p[k] - self.x_prev[D * i + k];
-                finite &= d.is_finite();
-                b.lo[k] = b.lo[k].min(d);
-                b.hi[k] = b.hi[k].max(d);
+        self.boxes.resize_with(total, || EMPTY.map(AtomicU32::new));
+        let boxes = &self.boxes;
+        let widen = |a: &AtomicU32, k: u32, low: bool| {
+            let now = a.load(Relaxed);
+            if low && k < now {
+                a.fetch_min(k, Relaxed);
+            } else if !low && k > now {
+                a.fetch_max(k, Relaxed);
             }
-            let g = h[i] - self.h_prev[i];
-            finite &= g.is_finite();
-            b.grow = b.grow.max(g);
-        }
+        };
+        let (finite, largest) = x
+            .par_iter()
+            .zip(self.x_prev.par_chunks(D))
+            .zip(h.par_iter().zip(self.h_prev.par_iter()))
+            .with_min_len(crate::parallel::LIGHT)
+            .map(|((p, q), (&hn, &hq))| {
+                let b = &boxes[cell_of(p)];
+                let mut finite = true;
+                let mut largest = 0.0f32;
+                for k in 0..D {
+                    largest = largest.max(q[k].abs());
+                    let d = p[k] - q[k] as f64;
+                    finite &= d.is_finite();
+                    widen(&b[k], key(down(d)), true);
+                    widen(&b[3 + k], key(up(d)), false);
+                }
+                let g = hn - hq as f64;
+                finite &= g.is_finite();
+                widen(&b[6], key(up(g)), false);
+                (finite, largest)
+            })
+            .reduce(|| (true, 0.0), |a, b| (a.0 && b.0, a.1.max(b.1)));
         if !finite {
             return None;
         }
@@ -267,16 +330,22 @@ impl Local {
         for &len in &dims {
             let slab = stride * len;
             self.boxes.par_chunks_mut(slab).for_each(|s| {
+                let get = |c: &mut [AtomicU32; 7]| -> CellBox {
+                    std::array::from_fn(|k| *c[k].get_mut())
+                };
                 for a in 0..stride {
-                    let mut left = CellBox::EMPTY;
-                    let mut cur = s[a];
+                    let mut left = EMPTY;
+                    let mut cur = get(&mut s[a]);
                     for t in 0..len {
                         let right = if t + 1 < len {
-                            s[a + stride * (t + 1)]
+                            get(&mut s[a + stride * (t + 1)])
                         } else {
-                            CellBox::EMPTY
+                            EMPTY
                         };
-                        s[a + stride * t] = CellBox::union(&CellBox::union(&left, &cur), &right);
+                        let u = union(&union(&left, &cur), &right);
+                        for (c, v) in s[a + stride * t].iter_mut().zip(u) {
+                            *c.get_mut() = v;
+                        }
                         left = cur;
                         cur = right;
                     }
@@ -284,6 +353,11 @@ impl Local {
             });
             stride = slab;
         }
+        // The stored positions are within 2^-24 of their size of the true ones, and the
+        // displacements are rounded once more: the bound of any pair grows by twice that
+        // over the D axes.
+        let hidden =
+            2.0 * (D as f64).sqrt() * largest as f64 * (f64::powi(2.0, -23) + f64::EPSILON);
         let boxes = &self.boxes;
         let threshold = self.margin * (1.0 - ROUNDING);
         let stale = self
@@ -292,16 +366,61 @@ impl Local {
             .zip(x.par_iter())
             .with_min_len(crate::parallel::LIGHT)
             .map(|(m, p)| {
-                *m += boxes[cell_of(p)].bound::<D>();
-                (*m > threshold) as usize
+                let b: CellBox = std::array::from_fn(|k| boxes[cell_of(p)][k].load(Relaxed));
+                *m = up(*m as f64 + bound::<D>(&b) + hidden);
+                (*m as f64 > threshold) as usize
             })
             .sum();
         self.x_prev
             .par_chunks_mut(D)
             .zip(x.par_iter())
             .with_min_len(crate::parallel::LIGHT)
-            .for_each(|(q, p)| q.copy_from_slice(p));
-        self.h_prev.copy_from_slice(h);
+            .for_each(|(q, p)| {
+                for (a, &b) in q.iter_mut().zip(p) {
+                    *a = b as f32;
+                }
+            });
+        self.h_prev
+            .par_iter_mut()
+            .zip(h.par_iter())
+            .with_min_len(crate::parallel::LIGHT)
+            .for_each(|(q, &v)| *q = down(v));
         Some(stale)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn keys_keep_the_order_of_the_floats_and_give_them_back() {
+        let v = [
+            f32::NEG_INFINITY,
+            -3.0e38,
+            -1.5,
+            -1e-40,
+            -0.0,
+            0.0,
+            1e-40,
+            2.5e-7,
+            1.0,
+            3.0e38,
+            f32::INFINITY,
+        ];
+        for w in v.windows(2) {
+            assert!(key(w[0]) < key(w[1]), "{} {}", w[0], w[1]);
+        }
+        for &f in &v {
+            assert_eq!(value(key(f)).to_bits(), f.to_bits());
+        }
+    }
+
+    #[test]
+    fn rounding_outward_brackets_the_value() {
+        for &v in &[0.1f64, -0.1, 1.0 / 3.0, -7.0e-9, 1.0, 0.0] {
+            assert!((down(v) as f64) <= v && v <= up(v) as f64, "{v}");
+            assert!(up(v) as f64 - down(v) as f64 <= 2.0 * f32::EPSILON as f64 * v.abs());
+        }
     }
 }
