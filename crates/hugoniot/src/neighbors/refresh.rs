@@ -268,9 +268,7 @@ impl Local {
         if n == 0 || !self.fits::<D>(n) || D > 3 {
             return None;
         }
-        let Some((lo, edge, dims, total)) = self.coarse(x, h) else {
-            return None;
-        };
+        let (lo, edge, dims, total) = self.coarse(x, h)?;
         let cell_of = |p: &[f64; D]| -> usize {
             let mut c = 0;
             let mut stride = 1;
