@@ -35,9 +35,12 @@ pub fn norm2<const D: usize>(a: &Vector<D>) -> f64 {
     dot(a, a)
 }
 
-/// The diagonal of the box that bounds the vectors (0 for none; NaN components are
-/// skipped, as `f64::min` and `f64::max` skip them). In parallel.
-pub fn spread<const D: usize>(items: impl ParallelIterator<Item = Vector<D>>) -> f64 {
+/// The lowest and the highest component along each axis of the vectors (infinite and
+/// empty for none; NaN components are skipped, as `f64::min` and `f64::max` skip them).
+/// In parallel.
+pub fn bounds<const D: usize>(
+    items: impl ParallelIterator<Item = Vector<D>>,
+) -> (Vector<D>, Vector<D>) {
     let none = || ([f64::INFINITY; D], [f64::NEG_INFINITY; D]);
     let merge = |a: ([f64; D], [f64; D]), b: ([f64; D], [f64; D])| {
         (
@@ -45,9 +48,15 @@ pub fn spread<const D: usize>(items: impl ParallelIterator<Item = Vector<D>>) ->
             std::array::from_fn(|k| a.1[k].max(b.1[k])),
         )
     };
-    let (lo, hi) = items
+    items
         .fold(none, |a, u| merge(a, (u, u)))
-        .reduce(none, merge);
+        .reduce(none, merge)
+}
+
+/// The diagonal of the box that bounds the vectors (0 for none; NaN components are
+/// skipped). In parallel.
+pub fn spread<const D: usize>(items: impl ParallelIterator<Item = Vector<D>>) -> f64 {
+    let (lo, hi) = bounds(items);
     (0..D)
         .map(|k| (hi[k] - lo[k]).max(0.0).powi(2))
         .sum::<f64>()

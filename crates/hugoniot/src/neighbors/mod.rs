@@ -539,9 +539,7 @@ impl NeighborList {
         n_query: usize,
         delta: f64,
     ) {
-        let h_max = h.iter().cloned().fold(0.0f64, f64::max);
-        let cell = (0.5 * (SUPPORT * h_max + delta)).max(f64::MIN_POSITIVE);
-        let grid = CellGrid::pooled(x, cell, 2);
+        let grid = search_grid(x, h, delta);
         self.n = n_query;
         self.rebuild_rows(&grid, x, h, delta);
     }
@@ -602,9 +600,7 @@ impl NeighborList {
     ) {
         let n = self.n;
         let delta = local.margin;
-        let h_max = h.iter().cloned().fold(0.0f64, f64::max);
-        let cell = (0.5 * (SUPPORT * h_max + delta)).max(f64::MIN_POSITIVE);
-        let grid = CellGrid::pooled(x, cell, 2);
+        let grid = search_grid(x, h, delta);
         let col = self.sort_columns(&grid, x, h);
         let rows = Rows::new(&grid, &self.sorted, col);
         let block = 1usize << self.shift;
@@ -975,6 +971,14 @@ impl NeighborList {
             .collect();
         Self::from_lists(&lists)
     }
+}
+
+/// The cell grid of a search for the pairs within the support plus `delta`: cells of half
+/// the largest reach, a query covering two cells each way.
+fn search_grid<const D: usize>(x: &[[f64; D]], h: &[f64], delta: f64) -> Pooled<CellGrid<D>> {
+    let h_max = h.iter().cloned().fold(0.0f64, f64::max);
+    let cell = (0.5 * (SUPPORT * h_max + delta)).max(f64::MIN_POSITIVE);
+    CellGrid::pooled(x, cell, 2)
 }
 
 /// A search's grid with the positions and h in its cell order (`sort_columns`): the

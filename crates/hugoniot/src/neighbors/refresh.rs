@@ -187,15 +187,21 @@ impl Local {
         self.moved.len() == n && self.x_prev.len() == D * n && self.h_prev.len() == n
     }
 
+    /// The sum above which a list is stale.
+    #[inline]
+    fn threshold(&self) -> f64 {
+        self.margin * (1.0 - ROUNDING)
+    }
+
     /// Whether particle i's list must be searched again.
     #[inline]
     pub fn stale(&self, i: usize) -> bool {
-        self.moved[i] as f64 > self.margin * (1.0 - ROUNDING)
+        self.moved[i] as f64 > self.threshold()
     }
 
     /// Clear the sums of the stale lists (searched again).
     pub fn clear_stale(&mut self) {
-        let threshold = self.margin * (1.0 - ROUNDING);
+        let threshold = self.threshold();
         self.moved
             .par_iter_mut()
             .with_min_len(crate::parallel::LIGHT)
@@ -218,27 +224,8 @@ impl Local {
         let n = x.len();
         let h_max = h.par_iter().cloned().reduce(|| 0.0, f64::max);
         let edge = SUPPORT * h_max + self.margin;
-        let (lo, hi) = x
-            .par_iter()
-            .with_min_len(crate::parallel::LIGHT)
-            .fold(
-                || ([f64::INFINITY; D], [f64::NEG_INFINITY; D]),
-                |(lo, hi), p| {
-                    (
-                        std::array::from_fn(|k| lo[k].min(p[k])),
-                        std::array::from_fn(|k| hi[k].max(p[k])),
-                    )
-                },
-            )
-            .reduce(
-                || ([f64::INFINITY; D], [f64::NEG_INFINITY; D]),
-                |a, b| {
-                    (
-                        std::array::from_fn(|k| a.0[k].min(b.0[k])),
-                        std::array::from_fn(|k| a.1[k].max(b.1[k])),
-                    )
-                },
-            );
+        let (lo, hi) =
+            crate::math::bounds(x.par_iter().with_min_len(crate::parallel::LIGHT).copied());
         if !(edge.is_finite() && edge > 0.0) {
             return None;
         }
@@ -357,7 +344,7 @@ impl Local {
         let hidden =
             2.0 * (D as f64).sqrt() * largest as f64 * (f64::powi(2.0, -23) + f64::EPSILON);
         let boxes = &self.boxes;
-        let threshold = self.margin * (1.0 - ROUNDING);
+        let threshold = self.threshold();
         let stale = self
             .moved
             .par_iter_mut()
