@@ -391,7 +391,8 @@ impl<const D: usize> Simulation<D> {
             &mut self.rates,
         );
         if self.symmetry.ghosts() > 0 && self.params.gradient_correction {
-            self.symmetry.mirror_matrices(&mut self.rates.correction, n);
+            self.symmetry
+                .mirror_symmetric_matrices(&mut self.rates.correction, n);
         }
         if self.params.summation_density {
             // The kernel sum of a lattice is not exactly rho0 (1.0018 rho0 for the cubic

@@ -177,6 +177,17 @@ impl<const D: usize> Symmetry<D> {
 
     /// Extend a per-owned-particle tensor field to the ghosts: M' = R M R^T.
     pub fn mirror_matrices(&self, m: &mut Vec<Matrix<D>>, n_owned: usize) {
+        self.mirror(m, n_owned, false);
+    }
+
+    /// As `mirror_matrices`, for a field that is symmetric bit for bit (the gradient
+    /// correction): each image's upper triangle, copied to the lower, so that the images
+    /// are symmetric bit for bit too (pass 2 reads only the upper triangle).
+    pub fn mirror_symmetric_matrices(&self, m: &mut Vec<Matrix<D>>, n_owned: usize) {
+        self.mirror(m, n_owned, true);
+    }
+
+    fn mirror(&self, m: &mut Vec<Matrix<D>>, n_owned: usize, symmetric: bool) {
         m.truncate(n_owned);
         for (g, &s) in self.source.iter().enumerate() {
             let r = &self.map[g];
@@ -184,6 +195,10 @@ impl<const D: usize> Symmetry<D> {
             let mut out = [[0.0; D]; D];
             for a in 0..D {
                 for b in 0..D {
+                    if symmetric && b < a {
+                        out[a][b] = out[b][a];
+                        continue;
+                    }
                     let mut t = 0.0;
                     for c in 0..D {
                         for d in 0..D {

@@ -37,8 +37,8 @@ unsafe fn transpose4(r: [__m256d; 4]) -> [__m256d; 4] {
 
 /// The first `4 * (idx.len() / 4)` neighbours `idx` of the gather, in whole groups of
 /// four: `s[c][q] = s_j[c] - p_j` for the D normal components and s_j[c] for the shear
-/// ones (`STR`), and `l[k][q] = L_j` entry k (`GC`), as `momentum_energy::gather` writes
-/// them. Returns how many neighbours it did (the caller does the rest).
+/// ones (`STR`), and `l[comp(a, b)][q] = L_j[a][b]` for b >= a (`GC`; L_j is symmetric),
+/// as `momentum_energy::gather` writes them. Returns how many neighbours it did (the caller does the rest).
 ///
 /// # Safety
 /// The CPU has AVX2; D is 2 or 3; every index of `idx` is below the length of `s`, `p` and
@@ -80,19 +80,25 @@ pub(super) unsafe fn stress_and_correction<const D: usize, const GC: bool, const
             }
         }
         if GC {
+            // The upper triangle of the symmetric L_j, in the stress's layout
+            // [xx, yy, zz, xy, yz, zx]. Row-major, 2D: [xx, xy, yx, yy]; 3D: [xx, xy, xz,
+            // yx, yy, yz, zx, zy, zz].
             let lp: [*const f64; 4] = std::array::from_fn(|k| l.as_ptr().add(j[k]) as *const f64);
             let a = transpose4(std::array::from_fn(|k| _mm256_loadu_pd(lp[k])));
-            for (m, v) in a.iter().enumerate() {
-                _mm256_storeu_pd(ll[m].as_mut_ptr().add(q), *v);
-            }
-            if D == 3 {
-                let b = transpose4(std::array::from_fn(|k| _mm256_loadu_pd(lp[k].add(4))));
-                for (m, v) in b.iter().enumerate() {
-                    _mm256_storeu_pd(ll[4 + m].as_mut_ptr().add(q), *v);
-                }
-                let last =
-                    _mm256_set_pd(*lp[3].add(8), *lp[2].add(8), *lp[1].add(8), *lp[0].add(8));
-                _mm256_storeu_pd(ll[8].as_mut_ptr().add(q), last);
+            _mm256_storeu_pd(ll[0].as_mut_ptr().add(q), a[0]);
+            _mm256_storeu_pd(ll[3].as_mut_ptr().add(q), a[1]);
+            if D == 2 {
+                _mm256_storeu_pd(ll[1].as_mut_ptr().add(q), a[3]);
+            } else {
+                _mm256_storeu_pd(ll[5].as_mut_ptr().add(q), a[2]);
+                // [yy, yz] of each neighbour, two by two, and zz.
+                let t: [__m128d; 4] = std::array::from_fn(|k| _mm_loadu_pd(lp[k].add(4)));
+                let yy = _mm256_set_m128d(_mm_unpacklo_pd(t[2], t[3]), _mm_unpacklo_pd(t[0], t[1]));
+                let yz = _mm256_set_m128d(_mm_unpackhi_pd(t[2], t[3]), _mm_unpackhi_pd(t[0], t[1]));
+                _mm256_storeu_pd(ll[1].as_mut_ptr().add(q), yy);
+                _mm256_storeu_pd(ll[4].as_mut_ptr().add(q), yz);
+                let zz = _mm256_set_pd(*lp[3].add(8), *lp[2].add(8), *lp[1].add(8), *lp[0].add(8));
+                _mm256_storeu_pd(ll[2].as_mut_ptr().add(q), zz);
             }
         }
     }

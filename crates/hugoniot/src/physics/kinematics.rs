@@ -492,9 +492,10 @@ fn kernel_lanes<const D: usize, const GC: bool, const WS: bool>(
         }
         (ln.ss, ln.sx) = (ss, sx);
     }
+    // A and M in loops of their own: the partial sums of both (15 vectors in 3D) and the
+    // pair's values do not fit the registers of AVX2 together, and spilled, every sum is
+    // loaded and stored at every pair.
     let mut sa = ln.sa;
-    // Without the correction the sums of M are neither read nor copied.
-    let mut sm = if GC { ln.sm } else { [[[0.0; W]; D]; D] };
     for blk in (0..end).step_by(W) {
         for l in 0..W {
             let q = blk + l;
@@ -505,7 +506,16 @@ fn kernel_lanes<const D: usize, const GC: bool, const WS: bool>(
                     sa[a][b][l] += va * ln.x[b][q];
                 }
             }
-            if GC {
+        }
+    }
+    ln.sa = sa;
+    // Without the correction the sums of M are neither read nor written.
+    if GC {
+        let mut sm = ln.sm;
+        for blk in (0..end).step_by(W) {
+            for l in 0..W {
+                let q = blk + l;
+                let vf = ln.vf[q];
                 for a in 0..D {
                     let xa = vf * ln.x[a][q];
                     for b in a..D {
@@ -514,9 +524,6 @@ fn kernel_lanes<const D: usize, const GC: bool, const WS: bool>(
                 }
             }
         }
-    }
-    ln.sa = sa;
-    if GC {
         ln.sm = sm;
     }
 }

@@ -215,12 +215,14 @@ unsafe fn gather<const D: usize, const GC: bool, const STR: bool>(
         }
     }
     if GC {
+        // L_j is symmetric (the inverse of a symmetric M, see `kinematics`, bit for bit):
+        // its upper triangle, in the stress's layout.
         for q in done..len {
             let j = *idx.get_unchecked(q) as usize;
             let lj = src.l.get_unchecked(j);
             for a in 0..D {
-                for b in 0..D {
-                    ln.l[a * D + b][q] = lj[a][b];
+                for b in a..D {
+                    ln.l[comp(a, b)][q] = lj[a][b];
                 }
             }
         }
@@ -261,8 +263,9 @@ struct Lanes<const D: usize> {
     m: [f64; CHUNK],
     /// sigma_j as [xx, yy, zz, xy, yz, zx] (with strength).
     s: [[f64; CHUNK]; 6],
-    /// L_j row by row (with the gradient correction); without it, in the fused passes, the
-    /// pair lanes of pass 1 (rows `KW`, `VF`, `XW`).
+    /// L_j as [xx, yy, zz, xy, yz, zx], as sigma_j (with the gradient correction: L is
+    /// symmetric); without it, in the fused passes, the pair lanes of pass 1 (rows `KW`,
+    /// `VF`, `XW`).
     l: [[f64; CHUNK]; 9],
     alpha: [f64; CHUNK],
     beta: [f64; CHUNK],
@@ -431,10 +434,13 @@ fn lane_arithmetic<
         let mut g: [f64; D] = std::array::from_fn(|a| f * ln.x[a][q]);
         if GC {
             let mut gc = [0.0; D];
+            // L_i and L_j are symmetric bit for bit: the upper triangle of both, so that
+            // the mean of an entry and of its mirror is one sum.
             for a in 0..D {
                 let mut s = 0.0;
                 for b in 0..D {
-                    s += 0.5 * (o.l[a][b] + ln.l[a * D + b][q]) * g[b];
+                    let li = o.l[a.min(b)][a.max(b)];
+                    s += 0.5 * (li + ln.l[comp(a, b)][q]) * g[b];
                 }
                 gc[a] = s;
             }
@@ -467,7 +473,9 @@ fn lane_arithmetic<
             for a in 0..D {
                 let mut t = 0.0;
                 for b in 0..D {
-                    t += (o.sig[a][b] + ln.s[comp(a, b)][q]) * g[b];
+                    // (sigma_i symmetric: its upper triangle, so that mirrors share a sum.)
+                    let si = o.sig[a.min(b)][a.max(b)];
+                    t += (si + ln.s[comp(a, b)][q]) * g[b];
                     work += o.sig[a][b] * ln.v[a][q] * g[b];
                 }
                 ln.acc[a][q] = w * t - m * pi * g[a];
