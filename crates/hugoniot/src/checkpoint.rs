@@ -26,7 +26,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 /// Bumped whenever the payload's layout changes.
-pub const FORMAT_VERSION: u32 = 5;
+pub const FORMAT_VERSION: u32 = 6;
 const MAGIC: &[u8; 16] = b"HUGONIOT-CKPT\0\0\0";
 /// How many checkpoints a run keeps.
 pub const KEEP: usize = 2;

@@ -63,6 +63,51 @@ pub fn spread<const D: usize>(items: impl ParallelIterator<Item = Vector<D>>) ->
         .sqrt()
 }
 
+/// A symmetric tensor by its upper triangle, as [xx, yy, zz, xy, yz, zx] (the stress's
+/// layout; in 1D and 2D the components beyond D are unused).
+pub type Sym = [f64; 6];
+
+/// The identity as a `Sym`.
+pub const SYM_IDENTITY: Sym = [1.0, 1.0, 1.0, 0.0, 0.0, 0.0];
+
+/// Where entry (a, b) of a symmetric tensor sits in a `Sym`.
+#[inline(always)]
+pub const fn sym_index(a: usize, b: usize) -> usize {
+    if a == b {
+        a
+    } else {
+        match a + b {
+            1 => 3,
+            3 => 4,
+            _ => 5,
+        }
+    }
+}
+
+/// The upper triangle of `m` (its lower triangle is not read).
+#[inline(always)]
+pub fn sym_of<const D: usize>(m: &Matrix<D>) -> Sym {
+    let mut s = [0.0; 6];
+    for a in 0..D {
+        for b in a..D {
+            s[sym_index(a, b)] = m[a][b];
+        }
+    }
+    s
+}
+
+/// The D x D symmetric matrix of `s`.
+#[inline(always)]
+pub fn sym_matrix<const D: usize>(s: &Sym) -> Matrix<D> {
+    let mut m = [[0.0; D]; D];
+    for a in 0..D {
+        for b in 0..D {
+            m[a][b] = s[sym_index(a, b)];
+        }
+    }
+    m
+}
+
 #[inline(always)]
 pub fn identity<const D: usize>() -> Matrix<D> {
     let mut m = [[0.0; D]; D];

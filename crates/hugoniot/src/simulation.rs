@@ -375,7 +375,7 @@ impl<const D: usize> Simulation<D> {
         self.contact(n);
         if self.particles.len() > n {
             self.particles.truncate(n);
-            self.rates.correction.truncate(n);
+            self.rates.half_correction.truncate(n);
             self.rates.art_stress.truncate(n);
         }
         self.stage_times.pass2 += clock.lap();
@@ -392,7 +392,7 @@ impl<const D: usize> Simulation<D> {
         );
         if self.symmetry.ghosts() > 0 && self.params.gradient_correction {
             self.symmetry
-                .mirror_symmetric_matrices(&mut self.rates.correction, n);
+                .mirror_symmetric(&mut self.rates.half_correction, n);
         }
         if self.params.summation_density {
             // The kernel sum of a lattice is not exactly rho0 (1.0018 rho0 for the cubic

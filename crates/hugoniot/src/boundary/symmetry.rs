@@ -177,39 +177,39 @@ impl<const D: usize> Symmetry<D> {
 
     /// Extend a per-owned-particle tensor field to the ghosts: M' = R M R^T.
     pub fn mirror_matrices(&self, m: &mut Vec<Matrix<D>>, n_owned: usize) {
-        self.mirror(m, n_owned, false);
-    }
-
-    /// As `mirror_matrices`, for a field that is symmetric bit for bit (the gradient
-    /// correction): each image's upper triangle, copied to the lower, so that the images
-    /// are symmetric bit for bit too (pass 2 reads only the upper triangle).
-    pub fn mirror_symmetric_matrices(&self, m: &mut Vec<Matrix<D>>, n_owned: usize) {
-        self.mirror(m, n_owned, true);
-    }
-
-    fn mirror(&self, m: &mut Vec<Matrix<D>>, n_owned: usize, symmetric: bool) {
         m.truncate(n_owned);
         for (g, &s) in self.source.iter().enumerate() {
-            let r = &self.map[g];
-            let src = m[s as usize];
-            let mut out = [[0.0; D]; D];
-            for a in 0..D {
-                for b in 0..D {
-                    if symmetric && b < a {
-                        out[a][b] = out[b][a];
-                        continue;
-                    }
-                    let mut t = 0.0;
-                    for c in 0..D {
-                        for d in 0..D {
-                            t += r[a][c] * src[c][d] * r[b][d];
-                        }
-                    }
-                    out[a][b] = t;
-                }
-            }
+            let out = self.image(g, &m[s as usize], false);
             m.push(out);
         }
+    }
+
+    /// As `mirror_matrices`, for a symmetric field kept as its upper triangle (the
+    /// gradient correction): each image's upper triangle.
+    pub fn mirror_symmetric(&self, m: &mut Vec<crate::math::Sym>, n_owned: usize) {
+        m.truncate(n_owned);
+        for (g, &s) in self.source.iter().enumerate() {
+            let out = self.image(g, &crate::math::sym_matrix::<D>(&m[s as usize]), true);
+            m.push(crate::math::sym_of(&out));
+        }
+    }
+
+    /// R M R^T for ghost g; with `upper`, only the upper triangle (the rest 0).
+    fn image(&self, g: usize, src: &Matrix<D>, upper: bool) -> Matrix<D> {
+        let r = &self.map[g];
+        let mut out = [[0.0; D]; D];
+        for a in 0..D {
+            for b in (if upper { a } else { 0 })..D {
+                let mut t = 0.0;
+                for c in 0..D {
+                    for d in 0..D {
+                        t += r[a][c] * src[c][d] * r[b][d];
+                    }
+                }
+                out[a][b] = t;
+            }
+        }
+        out
     }
 
     /// Every image of `x` in the full model (x itself first), into `out` (cleared first):

@@ -4,8 +4,8 @@
 //! its own and store it into its lane (the CPU's gather instructions, tried for h, c, rho,
 //! p and m, made pass 2 9% slower on Zen 3).
 //!
-//! - `stress_and_correction` (pass 2): the 6 stress components and the 9 entries of L_j,
-//!   5 loads a neighbour in 3D instead of 15;
+//! - `stress_and_correction` (pass 2): the 6 stress components and the 6 of L_j / 2,
+//!   4 loads a neighbour in 3D instead of 12;
 //! - `differences` (both passes): x_ij and v_ij, one load each of x_j and v_j;
 //! - `scalars`, `scalars_pass1`: h, c, rho and m from the records that
 //!   `physics::pack_scalars` builds, one load instead of four.
@@ -37,8 +37,8 @@ unsafe fn transpose4(r: [__m256d; 4]) -> [__m256d; 4] {
 
 /// The first `4 * (idx.len() / 4)` neighbours `idx` of the gather, in whole groups of
 /// four: `s[c][q] = s_j[c] - p_j` for the D normal components and s_j[c] for the shear
-/// ones (`STR`), and `l[comp(a, b)][q] = L_j[a][b]` for b >= a (`GC`; L_j is symmetric),
-/// as `momentum_energy::gather` writes them. Returns how many neighbours it did (the caller does the rest).
+/// ones (`STR`), and `l[c][q]` = component c of L_j / 2's upper triangle (`GC`, in the same
+/// layout), as `momentum_energy::gather` writes them. Returns how many neighbours it did (the caller does the rest).
 ///
 /// # Safety
 /// The CPU has AVX2; D is 2 or 3; every index of `idx` is below the length of `s`, `p` and
@@ -49,7 +49,7 @@ pub(super) unsafe fn stress_and_correction<const D: usize, const GC: bool, const
     idx: &[u32],
     s: &[[f64; 6]],
     p: &[f64],
-    l: &[[[f64; D]; D]],
+    l: &[[f64; 6]],
     ls: &mut [Lane; 6],
     ll: &mut [Lane; 9],
 ) -> usize {
@@ -80,25 +80,18 @@ pub(super) unsafe fn stress_and_correction<const D: usize, const GC: bool, const
             }
         }
         if GC {
-            // The upper triangle of the symmetric L_j, in the stress's layout
-            // [xx, yy, zz, xy, yz, zx]. Row-major, 2D: [xx, xy, yx, yy]; 3D: [xx, xy, xz,
-            // yx, yy, yz, zx, zy, zz].
+            // L_j / 2's upper triangle, stored in the lanes' layout [xx, yy, zz, xy, yz, zx].
             let lp: [*const f64; 4] = std::array::from_fn(|k| l.as_ptr().add(j[k]) as *const f64);
-            let a = transpose4(std::array::from_fn(|k| _mm256_loadu_pd(lp[k])));
-            _mm256_storeu_pd(ll[0].as_mut_ptr().add(q), a[0]);
-            _mm256_storeu_pd(ll[3].as_mut_ptr().add(q), a[1]);
-            if D == 2 {
-                _mm256_storeu_pd(ll[1].as_mut_ptr().add(q), a[3]);
-            } else {
-                _mm256_storeu_pd(ll[5].as_mut_ptr().add(q), a[2]);
-                // [yy, yz] of each neighbour, two by two, and zz.
+            let lo = transpose4(std::array::from_fn(|k| _mm256_loadu_pd(lp[k])));
+            for (c, v) in lo.iter().enumerate() {
+                _mm256_storeu_pd(ll[c].as_mut_ptr().add(q), *v);
+            }
+            if D == 3 {
                 let t: [__m128d; 4] = std::array::from_fn(|k| _mm_loadu_pd(lp[k].add(4)));
-                let yy = _mm256_set_m128d(_mm_unpacklo_pd(t[2], t[3]), _mm_unpacklo_pd(t[0], t[1]));
-                let yz = _mm256_set_m128d(_mm_unpackhi_pd(t[2], t[3]), _mm_unpackhi_pd(t[0], t[1]));
-                _mm256_storeu_pd(ll[1].as_mut_ptr().add(q), yy);
+                let yz = _mm256_set_m128d(_mm_unpacklo_pd(t[2], t[3]), _mm_unpacklo_pd(t[0], t[1]));
+                let zx = _mm256_set_m128d(_mm_unpackhi_pd(t[2], t[3]), _mm_unpackhi_pd(t[0], t[1]));
                 _mm256_storeu_pd(ll[4].as_mut_ptr().add(q), yz);
-                let zz = _mm256_set_pd(*lp[3].add(8), *lp[2].add(8), *lp[1].add(8), *lp[0].add(8));
-                _mm256_storeu_pd(ll[2].as_mut_ptr().add(q), zz);
+                _mm256_storeu_pd(ll[5].as_mut_ptr().add(q), zx);
             }
         }
     }

@@ -214,7 +214,7 @@ pub fn kinematics<const D: usize>(
     rates.drho[..n]
         .par_iter_mut()
         .zip(rates.grad_v[..n].par_iter_mut())
-        .zip(optional(&mut rates.correction, n))
+        .zip(optional(&mut rates.half_correction, n))
         .zip(optional(&mut rates.rho_sum, n))
         .zip(optional(&mut rates.xsph_dv, n))
         .enumerate()
@@ -226,7 +226,8 @@ pub fn kinematics<const D: usize>(
                 *d = r.drho;
                 *g = r.grad_v;
                 if let Some(c) = c {
-                    *c = r.correction;
+                    // (Halved exactly: see `Rates::half_correction`.)
+                    *c = crate::math::sym_of(&r.correction).map(|x| 0.5 * x);
                 }
                 if let Some(rs) = rs {
                     *rs = r.rho_sum;

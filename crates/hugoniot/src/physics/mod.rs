@@ -48,8 +48,11 @@ pub struct SphParams {
 /// Rates and per-step scratch, one entry per owned particle.
 #[derive(Debug, Clone, Default)]
 pub struct Rates<const D: usize> {
-    /// Randles-Libersky correction L_i (identity when off).
-    pub correction: Vec<Matrix<D>>,
+    /// Half the Randles-Libersky correction, L_i / 2 (empty when off). L_i is symmetric
+    /// (the inverse of a symmetric M_i), and kept as its upper triangle (`math::Sym`):
+    /// pass 2 reads six values of each neighbour, not nine. Halved (exactly) because pass 2
+    /// uses the mean (L_i + L_j)/2, which is then L_i/2 + L_j/2 bit for bit.
+    pub half_correction: Vec<crate::math::Sym>,
     /// d rho / dt, kg/(m^3 s).
     pub drho: Vec<f64>,
     /// Summation density (only when `summation_density`), kg/m^3.
@@ -88,7 +91,7 @@ impl<const D: usize> Rates<D> {
     /// rates of the last evaluation, at the predicted state, which cannot be recomputed
     /// from the final state).
     pub fn transfer(&mut self, c: &mut impl crate::checkpoint::Codec) {
-        c.vec(&mut self.correction);
+        c.vec(&mut self.half_correction);
         c.vec(&mut self.drho);
         c.vec(&mut self.rho_sum);
         c.vec(&mut self.grad_v);
@@ -107,7 +110,10 @@ impl<const D: usize> Rates<D> {
     pub fn new(n: usize, prm: &SphParams) -> Self {
         let len = |on: bool| if on { n } else { 0 };
         Rates {
-            correction: vec![crate::math::identity(); len(prm.gradient_correction)],
+            half_correction: vec![
+                crate::math::SYM_IDENTITY.map(|x| 0.5 * x);
+                len(prm.gradient_correction)
+            ],
             drho: vec![0.0; n],
             rho_sum: vec![0.0; len(prm.summation_density)],
             grad_v: vec![[[0.0; D]; D]; n],

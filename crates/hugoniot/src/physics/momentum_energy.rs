@@ -106,7 +106,7 @@ pub(super) struct Own<const D: usize> {
     pub p: f64,
     /// sigma_i = -p_i I + S_i (with strength).
     pub sig: [[f64; D]; D],
-    /// L_i (with the gradient correction).
+    /// L_i / 2 (with the gradient correction; symmetric).
     pub l: [[f64; D]; D],
 }
 
@@ -123,7 +123,8 @@ pub(super) struct Src<'a, const D: usize> {
     /// empty where the gather reads the arrays above.
     pub rec: &'a [[f64; 4]],
     pub s: &'a [[f64; 6]],
-    pub l: &'a [[[f64; D]; D]],
+    /// L_j / 2's upper triangle (`Rates::half_correction`).
+    pub l: &'a [crate::math::Sym],
     /// Empty without the viscosity switch.
     pub alpha: &'a [f64],
     pub beta: f64,
@@ -215,14 +216,13 @@ unsafe fn gather<const D: usize, const GC: bool, const STR: bool>(
         }
     }
     if GC {
-        // L_j is symmetric (the inverse of a symmetric M, see `kinematics`, bit for bit):
-        // its upper triangle, in the stress's layout.
+        // L_j / 2's upper triangle, in the stress's layout.
         for q in done..len {
             let j = *idx.get_unchecked(q) as usize;
             let lj = src.l.get_unchecked(j);
             for a in 0..D {
                 for b in a..D {
-                    ln.l[comp(a, b)][q] = lj[a][b];
+                    ln.l[comp(a, b)][q] = lj[comp(a, b)];
                 }
             }
         }
@@ -263,7 +263,7 @@ struct Lanes<const D: usize> {
     m: [f64; CHUNK],
     /// sigma_j as [xx, yy, zz, xy, yz, zx] (with strength).
     s: [[f64; CHUNK]; 6],
-    /// L_j as [xx, yy, zz, xy, yz, zx], as sigma_j (with the gradient correction: L is
+    /// L_j / 2 as [xx, yy, zz, xy, yz, zx], as sigma_j (with the gradient correction: L is
     /// symmetric); without it, in the fused passes, the pair lanes of pass 1 (rows `KW`,
     /// `VF`, `XW`).
     l: [[f64; CHUNK]; 9],
@@ -339,15 +339,7 @@ impl<const D: usize> Lanes<D> {
 /// The component of sigma stored as [xx, yy, zz, xy, yz, zx] at row a, column b.
 #[inline(always)]
 pub(super) const fn comp(a: usize, b: usize) -> usize {
-    if a == b {
-        a
-    } else {
-        match a + b {
-            1 => 3,
-            3 => 4,
-            _ => 5,
-        }
-    }
+    crate::math::sym_index(a, b)
 }
 
 /// The pair arithmetic of one gathered chunk, lanes 0..len: branch-free and over contiguous
@@ -434,13 +426,14 @@ fn lane_arithmetic<
         let mut g: [f64; D] = std::array::from_fn(|a| f * ln.x[a][q]);
         if GC {
             let mut gc = [0.0; D];
-            // L_i and L_j are symmetric bit for bit: the upper triangle of both, so that
-            // the mean of an entry and of its mirror is one sum.
+            // (L_i + L_j)/2 as L_i/2 + L_j/2 (the same bits: halving is exact). Both are
+            // symmetric: the upper triangle of each, so that an entry and its mirror share
+            // one sum.
             for a in 0..D {
                 let mut s = 0.0;
                 for b in 0..D {
                     let li = o.l[a.min(b)][a.max(b)];
-                    s += 0.5 * (li + ln.l[comp(a, b)][q]) * g[b];
+                    s += (li + ln.l[comp(a, b)][q]) * g[b];
                 }
                 gc[a] = s;
             }
@@ -480,7 +473,9 @@ fn lane_arithmetic<
                 }
                 ln.acc[a][q] = w * t - m * pi * g[a];
             }
-            ln.de[q] = -w * work + 0.5 * m * pi * vg;
+            // (0.5 (m pi): the bits of (0.5 m) pi, halving being exact, and m pi is the
+            // acceleration's.)
+            ln.de[q] = -w * work + 0.5 * (m * pi) * vg;
         } else {
             let fp = m * ((o.p + ln.p[q]) * ln.inv_rr[q] + pi);
             for a in 0..D {
@@ -620,7 +615,7 @@ fn run<const D: usize, const GC: bool, const STR: bool, const KIN: bool, const X
     let n = rates.acc.len();
     let k = prm.kernel;
     let visc = prm.viscosity;
-    let corr = &rates.correction;
+    let corr = &rates.half_correction;
     let art = &rates.art_stress;
     let split = rates.wall_ghost_start;
     let switched = !p.av_alpha.is_empty();
@@ -689,7 +684,11 @@ fn run<const D: usize, const GC: bool, const STR: bool, const KIN: bool, const X
             } else {
                 [[0.0; D]; D]
             },
-            l: if GC { corr[i] } else { [[0.0; D]; D] },
+            l: if GC {
+                crate::math::sym_matrix::<D>(&corr[i])
+            } else {
+                [[0.0; D]; D]
+            },
         };
         let mut acc_total = [0.0; D];
         let mut acc_wall = [0.0; D];

@@ -29,7 +29,7 @@ pub(super) struct Out<const D: usize> {
 ///
 /// # Safety
 /// The CPU has AVX-512F, DQ and VL; every index is below `src.bound`, and 9 times that
-/// bound fits an i32.
+/// bound fits an i32 (the gathers' offsets are at most 6 times an index).
 #[allow(clippy::too_many_arguments)]
 #[target_feature(enable = "avx512f,avx512dq,avx512vl,avx2,avx")]
 pub(super) unsafe fn cubic_pairs<const D: usize, const GC: bool, const STR: bool>(
@@ -64,7 +64,6 @@ pub(super) unsafe fn cubic_pairs<const D: usize, const GC: bool, const STR: bool
     let lb = src.l.as_ptr() as *const f64;
     let by_d = _mm256_set1_epi32(D as i32);
     let by_6 = _mm256_set1_epi32(6);
-    let by_dd = _mm256_set1_epi32((D * D) as i32);
     let wall_from = _mm256_set1_epi32(split.min(u32::MAX as usize) as u32 as i32);
     let mut sacc = [zero; D];
     let mut sde = zero;
@@ -99,11 +98,15 @@ pub(super) unsafe fn cubic_pairs<const D: usize, const GC: bool, const STR: bool
                 }
             }
         }
-        let mut l = [zero; 9];
+        // L_j / 2's upper triangle, in the same layout (`Rates::half_correction`).
+        let mut l = [zero; 6];
         if GC {
-            let jl = _mm256_mullo_epi32(j, by_dd);
-            for q in 0..D * D {
-                l[q] = _mm512_mask_i32gather_pd::<8>(zero, live, jl, lb.add(q));
+            let jl = _mm256_mullo_epi32(j, by_6);
+            for c in 0..6 {
+                let used = c < D || c == 3 || (D == 3 && c >= 4);
+                if used {
+                    l[c] = _mm512_mask_i32gather_pd::<8>(zero, live, jl, lb.add(c));
+                }
             }
         }
         let (r2, r, pos, r_s) = distance(&x);
@@ -139,7 +142,8 @@ pub(super) unsafe fn cubic_pairs<const D: usize, const GC: bool, const STR: bool
                 let mut acc = zero;
                 for c in 0..D {
                     let li = _mm512_set1_pd(o.l[a][c]);
-                    let lm = _mm512_mul_pd(half, _mm512_add_pd(li, l[a * D + c]));
+                    // L_i/2 + L_j/2 (`Rates::half_correction`).
+                    let lm = _mm512_add_pd(li, l[comp(a, c)]);
                     acc = _mm512_add_pd(acc, _mm512_mul_pd(lm, g[c]));
                 }
                 gc[a] = acc;
