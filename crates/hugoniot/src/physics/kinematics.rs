@@ -493,23 +493,22 @@ fn kernel_lanes<const D: usize, const GC: bool, const WS: bool>(
         }
         (ln.ss, ln.sx) = (ss, sx);
     }
-    // A and M in loops of their own: the partial sums of both (15 vectors in 3D) and the
-    // pair's values do not fit the registers of AVX2 together, and spilled, every sum is
-    // loaded and stored at every pair.
-    let mut sa = ln.sa;
-    for blk in (0..end).step_by(W) {
-        for l in 0..W {
-            let q = blk + l;
-            let vf = ln.vf[q];
-            for a in 0..D {
-                let va = vf * ln.v[a][q];
+    // A row by row, and M, in loops of their own: the partial sums of all of them (15 x 8
+    // lanes in 3D) do not fit the registers of AVX2 together, and spilled, every sum is
+    // loaded and stored at every pair. A row of A is D x 8 lanes.
+    for a in 0..D {
+        let mut sa = ln.sa[a];
+        for blk in (0..end).step_by(W) {
+            for l in 0..W {
+                let q = blk + l;
+                let va = ln.vf[q] * ln.v[a][q];
                 for b in 0..D {
-                    sa[a][b][l] += va * ln.x[b][q];
+                    sa[b][l] += va * ln.x[b][q];
                 }
             }
         }
+        ln.sa[a] = sa;
     }
-    ln.sa = sa;
     // Without the correction the sums of M are neither read nor written.
     if GC {
         let mut sm = ln.sm;
