@@ -190,6 +190,17 @@ pub fn from3<const D: usize>(a: &[f64; 3]) -> Vector<D> {
     r
 }
 
+/// Pseudo-random numbers in [0, 1) for tests (xorshift64; the same sequence on every run).
+#[cfg(test)]
+pub(crate) fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+    move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -206,6 +217,40 @@ mod tests {
         }
         let m2: Matrix<2> = [[1.0, 2.0], [2.0, 4.0]];
         assert!(invert(&m2).is_none());
+    }
+
+    /// The gradient correction is kept as its upper triangle (`Rates::half_correction`),
+    /// and pass 2 reads L[b][a] as L[a][b]: that needs the inverse of a symmetric matrix to
+    /// be symmetric bit for bit, not only to round-off.
+    #[test]
+    fn the_inverse_of_a_symmetric_matrix_is_symmetric_bit_for_bit() {
+        let mut u = uniform(0x2545_f491_4f6c_dd1d);
+        let mut next = || u() - 0.5;
+        fn symmetric_bits<const D: usize>(r: &Matrix<D>) -> bool {
+            (0..D).all(|a| (0..D).all(|b| r[a][b].to_bits() == r[b][a].to_bits()))
+        }
+        for _ in 0..1000 {
+            let mut m3 = [[0.0; 3]; 3];
+            let mut m2 = [[0.0; 2]; 2];
+            for a in 0..3 {
+                m3[a][a] = 1.0 + next();
+                for b in a + 1..3 {
+                    m3[a][b] = 0.3 * next();
+                    m3[b][a] = m3[a][b];
+                }
+            }
+            for a in 0..2 {
+                for b in 0..2 {
+                    m2[a][b] = m3[a.min(b)][a.max(b)];
+                }
+            }
+            let (r3, r2) = (invert(&m3).unwrap(), invert(&m2).unwrap());
+            assert!(symmetric_bits(&r3), "{m3:?} -> {r3:?}");
+            assert!(symmetric_bits(&r2), "{m2:?} -> {r2:?}");
+            // The upper triangle gives the matrix back.
+            assert_eq!(sym_matrix::<3>(&sym_of(&r3)), r3);
+            assert_eq!(sym_matrix::<2>(&sym_of(&r2)), r2);
+        }
     }
 }
 

@@ -312,6 +312,11 @@ mod tests {
         sym.mirror_matrices(&mut m, 1);
         assert_eq!(m.len(), 2);
         assert_eq!(m[1], [[2.0, -0.3], [-0.3, 1.0]]);
+        // The upper-triangle form (the gradient correction's) gives the same image.
+        let mut s = vec![crate::math::sym_of(&[[2.0, 0.3], [0.3, 1.0]])];
+        sym.mirror_symmetric(&mut s, 1);
+        assert_eq!(s.len(), 2);
+        assert_eq!(crate::math::sym_matrix::<2>(&s[1]), m[1]);
     }
 
     #[test]

@@ -38,7 +38,8 @@ unsafe fn transpose4(r: [__m256d; 4]) -> [__m256d; 4] {
 /// The first `4 * (idx.len() / 4)` neighbours `idx` of the gather, in whole groups of
 /// four: `s[c][q] = s_j[c] - p_j` for the D normal components and s_j[c] for the shear
 /// ones (`STR`), and `l[c][q]` = component c of L_j / 2's upper triangle (`GC`, in the same
-/// layout), as `momentum_energy::gather` writes them. Returns how many neighbours it did (the caller does the rest).
+/// layout), as `momentum_energy::gather` writes them. Returns how many neighbours it did
+/// (the caller does the rest).
 ///
 /// # Safety
 /// The CPU has AVX2; D is 2 or 3; every index of `idx` is below the length of `s`, `p` and

@@ -210,7 +210,7 @@ pub fn kinematics<const D: usize>(
         }
     };
     // Written in place (no per-step result buffer); the correction, summation density and
-    // XSPH buffers are empty when their option is off (memory: 104 B per particle in 3D).
+    // XSPH buffers are empty when their option is off (memory: 80 B per particle in 3D).
     rates.drho[..n]
         .par_iter_mut()
         .zip(rates.grad_v[..n].par_iter_mut())

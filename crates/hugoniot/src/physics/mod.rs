@@ -106,7 +106,7 @@ impl<const D: usize> Rates<D> {
     }
 
     /// Rates for n particles. The correction, summation-density and XSPH buffers are
-    /// empty when `prm` turns their option off (104 B per particle in 3D).
+    /// empty when `prm` turns their option off (80 B per particle in 3D).
     pub fn new(n: usize, prm: &SphParams) -> Self {
         let len = |on: bool| if on { n } else { 0 };
         Rates {

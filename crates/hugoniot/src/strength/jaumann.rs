@@ -143,13 +143,8 @@ mod tests {
     fn six_components_match_the_matrix_form() {
         // Pseudo-random velocity gradients and deviatoric states: the six-component step
         // and the 3 x 3 one agree to round-off.
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut next = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut u = crate::math::uniform(0x2545_f491_4f6c_dd1d);
+        let mut next = || u() * 2.0 - 1.0;
         for _ in 0..1000 {
             let l: [[f64; 3]; 3] = std::array::from_fn(|_| std::array::from_fn(|_| 1e5 * next()));
             let mut s0: [f64; 6] = std::array::from_fn(|_| 1e8 * next());
