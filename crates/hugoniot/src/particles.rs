@@ -138,7 +138,7 @@ impl<const D: usize> Particles<D> {
 /// r S r^T for a symmetric 3x3 tensor stored as [xx, yy, zz, xy, yz, zx] and a D x D
 /// orthogonal r (identity in the components beyond D).
 pub fn rotate_sym6<const D: usize>(s: &[f64; 6], r: &[[f64; D]; D]) -> [f64; 6] {
-    let m = [[s[0], s[3], s[5]], [s[3], s[1], s[4]], [s[5], s[4], s[2]]];
+    let m = crate::math::sym_matrix::<3>(s);
     let mut q = [[0.0; 3]; 3];
     for a in 0..3 {
         q[a][a] = 1.0;

@@ -179,37 +179,32 @@ impl<const D: usize> Symmetry<D> {
     pub fn mirror_matrices(&self, m: &mut Vec<Matrix<D>>, n_owned: usize) {
         m.truncate(n_owned);
         for (g, &s) in self.source.iter().enumerate() {
-            let out = self.image(g, &m[s as usize], false);
+            let r = &self.map[g];
+            let src = m[s as usize];
+            let mut out = [[0.0; D]; D];
+            for a in 0..D {
+                for b in 0..D {
+                    let mut t = 0.0;
+                    for c in 0..D {
+                        for d in 0..D {
+                            t += r[a][c] * src[c][d] * r[b][d];
+                        }
+                    }
+                    out[a][b] = t;
+                }
+            }
             m.push(out);
         }
     }
 
-    /// As `mirror_matrices`, for a symmetric field kept as its upper triangle (the
-    /// gradient correction): each image's upper triangle.
+    /// As `mirror_matrices`, for a symmetric field kept as [xx, yy, zz, xy, yz, zx] (the
+    /// gradient correction): mirrored as the stress is (`particles::rotate_sym6`).
     pub fn mirror_symmetric(&self, m: &mut Vec<crate::math::Sym>, n_owned: usize) {
         m.truncate(n_owned);
         for (g, &s) in self.source.iter().enumerate() {
-            let out = self.image(g, &crate::math::sym_matrix::<D>(&m[s as usize]), true);
-            m.push(crate::math::sym_of(&out));
+            let out = crate::particles::rotate_sym6(&m[s as usize], &self.map[g]);
+            m.push(out);
         }
-    }
-
-    /// R M R^T for ghost g; with `upper`, only the upper triangle (the rest 0).
-    fn image(&self, g: usize, src: &Matrix<D>, upper: bool) -> Matrix<D> {
-        let r = &self.map[g];
-        let mut out = [[0.0; D]; D];
-        for a in 0..D {
-            for b in (if upper { a } else { 0 })..D {
-                let mut t = 0.0;
-                for c in 0..D {
-                    for d in 0..D {
-                        t += r[a][c] * src[c][d] * r[b][d];
-                    }
-                }
-                out[a][b] = t;
-            }
-        }
-        out
     }
 
     /// Every image of `x` in the full model (x itself first), into `out` (cleared first):

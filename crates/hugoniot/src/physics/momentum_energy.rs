@@ -5,6 +5,8 @@ use super::monaghan_viscosity::pi_ij_inv;
 use super::scratch::Pooled;
 use super::{Rates, SphParams};
 use crate::kernel::Kernel;
+/// The component of sigma (or L) stored as [xx, yy, zz, xy, yz, zx] at row a, column b.
+pub(super) use crate::math::sym_index as comp;
 use crate::neighbors::NeighborList;
 use crate::particles::Particles;
 use rayon::prelude::*;
@@ -334,12 +336,6 @@ impl<const D: usize> Lanes<D> {
             sx: [[0.0; W]; D],
         })
     }
-}
-
-/// The component of sigma stored as [xx, yy, zz, xy, yz, zx] at row a, column b.
-#[inline(always)]
-pub(super) const fn comp(a: usize, b: usize) -> usize {
-    crate::math::sym_index(a, b)
 }
 
 /// The pair arithmetic of one gathered chunk, lanes 0..len: branch-free and over contiguous
@@ -873,16 +869,9 @@ fn run<const D: usize, const GC: bool, const STR: bool, const KIN: bool, const X
 /// The in-plane D x D block of sigma = -p I + S, S stored as [xx, yy, zz, xy, yz, zx].
 #[inline(always)]
 pub fn stress_block<const D: usize>(pressure: f64, s: &[f64; 6]) -> [[f64; D]; D] {
-    let full = [
-        [s[0] - pressure, s[3], s[5]],
-        [s[3], s[1] - pressure, s[4]],
-        [s[5], s[4], s[2] - pressure],
-    ];
-    let mut m = [[0.0; D]; D];
+    let mut m = crate::math::sym_matrix::<D>(s);
     for a in 0..D {
-        for b in 0..D {
-            m[a][b] = full[a][b];
-        }
+        m[a][a] = s[a] - pressure;
     }
     m
 }

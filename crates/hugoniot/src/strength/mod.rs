@@ -57,7 +57,7 @@ pub struct StrengthState {
 
 /// 6-component symmetric storage to a 3x3 matrix.
 pub fn to_mat(s: &[f64; 6]) -> [[f64; 3]; 3] {
-    [[s[0], s[3], s[5]], [s[3], s[1], s[4]], [s[5], s[4], s[2]]]
+    crate::math::sym_matrix::<3>(s)
 }
 
 /// 3x3 matrix to 6-component storage, symmetrising the off-diagonal pairs.
