@@ -21,11 +21,13 @@
 
 use crate::kernel::SUPPORT;
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicU32, Ordering::Relaxed};
 
 /// Lists whose sum is within this share of the margin still serve: the bound is a sum of
 /// rounded terms, the distance test of the search rounds too.
 const ROUNDING: f64 = 1e-9;
+
+/// Particles a piece of `Local::advance`'s box loop (in particle order).
+const RUN: usize = 4096;
 
 /// The nearest f32 at or above v (the bounds are kept in f32 to save memory, always
 /// rounded outward).
@@ -50,7 +52,22 @@ fn down(v: f64) -> f32 {
     }
 }
 
-/// An f32 as a u32 in the same order (for the atomic minima and maxima of `advance`).
+/// `key(up(v))` without a branch (the rounding's direction is a coin toss, a branch on it
+/// mispredicts half the time): up(v) is v as f32 or the next f32 above it, the next key.
+#[inline]
+fn key_up(v: f64) -> u32 {
+    let f = v as f32;
+    key(f).wrapping_add(((f as f64) < v) as u32)
+}
+
+/// `key(down(v))` without a branch.
+#[inline]
+fn key_down(v: f64) -> u32 {
+    let f = v as f32;
+    key(f).wrapping_sub(((f as f64) > v) as u32)
+}
+
+/// An f32 as a u32 in the same order (for the minima and maxima of `advance`).
 #[inline]
 const fn key(f: f32) -> u32 {
     let b = f.to_bits();
@@ -118,8 +135,12 @@ pub(super) struct Local {
     /// never underestimated) at the last update.
     pub x_prev: Vec<f32>,
     pub h_prev: Vec<f32>,
-    /// The coarse cells (scratch of `advance`), filled by all threads at once.
-    boxes: Vec<[AtomicU32; 7]>,
+    /// The coarse cells' boxes (scratch of `advance`), one table a worker thread: each
+    /// thread fills its own, and the first becomes the union of all.
+    boxes: Vec<std::sync::Mutex<Vec<CellBox>>>,
+    /// Scratch of `advance`: each particle's coarse cell, and each cell's bound.
+    cells: Vec<u32>,
+    bounds: Vec<f64>,
     /// One buffer a worker thread, for the blocks of lists searched again
     /// (`NeighborList::search_stale`): sized at each search of every list, so that the
     /// steps between allocate nothing.
@@ -143,6 +164,8 @@ impl Clone for Local {
             x_prev: self.x_prev.clone(),
             h_prev: self.h_prev.clone(),
             boxes: Vec::new(),
+            cells: Vec::new(),
+            bounds: Vec::new(),
             spares,
         }
     }
@@ -160,10 +183,17 @@ impl Local {
         self.h_prev.extend(h.iter().map(|&v| down(v)));
         // The cells' room now, so that the steps until the next search of every list
         // allocate nothing.
+        let threads = rayon::current_num_threads().max(1);
+        self.boxes.resize_with(threads, Default::default);
         if let Some((.., total)) = self.coarse(x, h) {
             let room = total + total / 8;
-            self.boxes.reserve(room.saturating_sub(self.boxes.len()));
+            for b in &mut self.boxes {
+                let b = b.get_mut().unwrap_or_else(|e| e.into_inner());
+                b.reserve(room.saturating_sub(b.len()));
+            }
+            self.bounds.reserve(room.saturating_sub(self.bounds.len()));
         }
+        self.cells.reserve(x.len().saturating_sub(self.cells.len()));
     }
 
     /// One spare buffer for each worker thread, each with room for `len` entries.
@@ -267,70 +297,86 @@ impl Local {
             }
             c
         };
-        // Each cell's box, by all threads at once: a value is written only where it widens
-        // the box, which most do not.
-        self.boxes.clear();
-        if self.boxes.capacity() < total {
-            // (Room for the box of the particles to grow a little.)
-            self.boxes.reserve(total + total / 8);
-        }
-        self.boxes.resize_with(total, || EMPTY.map(AtomicU32::new));
-        let boxes = &self.boxes;
-        let widen = |a: &AtomicU32, k: u32, low: bool| {
-            let now = a.load(Relaxed);
-            if low && k < now {
-                a.fetch_min(k, Relaxed);
-            } else if !low && k > now {
-                a.fetch_max(k, Relaxed);
-            }
-        };
-        let (finite, largest) = x
-            .par_iter()
-            .zip(self.x_prev.par_chunks(D))
-            .zip(h.par_iter().zip(self.h_prev.par_iter()))
+        // Each particle's cell first, kept for the sums below.
+        u32::try_from(total).ok()?;
+        self.cells.clear();
+        self.cells.resize(n, 0);
+        self.cells
+            .par_iter_mut()
+            .zip(x.par_iter())
             .with_min_len(crate::parallel::LIGHT)
-            .map(|((p, q), (&hn, &hq))| {
-                let b = &boxes[cell_of(p)];
+            .for_each(|(c, p)| *c = cell_of(p) as u32);
+        // Each cell's box, in pieces of consecutive particles: each piece into the table of
+        // the thread that runs it (no atomic operations), the tables merged after. Minima
+        // and maxima do not depend on the order, so no box depends on the threads.
+        let threads = rayon::current_num_threads().max(1);
+        self.boxes.resize_with(threads, Default::default);
+        self.boxes.par_iter_mut().for_each(|t| {
+            let t = t.get_mut().unwrap_or_else(|e| e.into_inner());
+            t.clear();
+            if t.capacity() < total {
+                // (Room for the box of the particles to grow a little.)
+                t.reserve(total + total / 8);
+            }
+            t.resize(total, EMPTY);
+        });
+        let (cells, tables) = (&self.cells, &self.boxes);
+        let (x_prev, h_prev) = (&self.x_prev, &self.h_prev);
+        let (finite, largest) = cells
+            .par_chunks(RUN)
+            .enumerate()
+            .map(|(piece, cs)| {
+                let slot = rayon::current_thread_index().unwrap_or(0) % tables.len();
+                let mut table = tables[slot].lock().unwrap_or_else(|e| e.into_inner());
                 let mut finite = true;
                 let mut largest = 0.0f32;
-                for k in 0..D {
-                    largest = largest.max(q[k].abs());
-                    let d = p[k] - q[k] as f64;
-                    finite &= d.is_finite();
-                    widen(&b[k], key(down(d)), true);
-                    widen(&b[3 + k], key(up(d)), false);
+                for (o, &c) in cs.iter().enumerate() {
+                    let i = piece * RUN + o;
+                    let b = &mut table[c as usize];
+                    let (p, q) = (&x[i], &x_prev[D * i..D * i + D]);
+                    for k in 0..D {
+                        largest = largest.max(q[k].abs());
+                        let d = p[k] - q[k] as f64;
+                        finite &= d.is_finite();
+                        b[k] = b[k].min(key_down(d));
+                        b[3 + k] = b[3 + k].max(key_up(d));
+                    }
+                    let g = h[i] - h_prev[i] as f64;
+                    finite &= g.is_finite();
+                    b[6] = b[6].max(key_up(g));
                 }
-                let g = hn - hq as f64;
-                finite &= g.is_finite();
-                widen(&b[6], key(up(g)), false);
                 (finite, largest)
             })
             .reduce(|| (true, 0.0), |a, b| (a.0 && b.0, a.1.max(b.1)));
         if !finite {
             return None;
         }
+        let (first, rest) = self.boxes.split_first_mut()?;
+        let boxes = first.get_mut().unwrap_or_else(|e| e.into_inner());
+        for other in rest {
+            let other = other.get_mut().unwrap_or_else(|e| e.into_inner());
+            boxes
+                .par_iter_mut()
+                .zip(other.par_iter())
+                .with_min_len(crate::parallel::LIGHT)
+                .for_each(|(b, o)| *b = union(b, o));
+        }
         // The union over the 3^D cells around each, one axis after the other: along axis
         // k, each line of cells in place, keeping the two boxes it overwrites.
         let mut stride = 1;
         for &len in &dims {
             let slab = stride * len;
-            self.boxes.par_chunks_mut(slab).for_each(|s| {
-                let get = |c: &mut [AtomicU32; 7]| -> CellBox {
-                    std::array::from_fn(|k| *c[k].get_mut())
-                };
+            boxes.par_chunks_mut(slab).for_each(|s| {
                 for a in 0..stride {
                     let mut left = EMPTY;
-                    let mut cur = get(&mut s[a]);
+                    let mut cur = s[a];
                     for t in 0..len {
                         let right = if t + 1 < len {
-                            get(&mut s[a + stride * (t + 1)])
+                            s[a + stride * (t + 1)]
                         } else {
                             EMPTY
                         };
-                        let u = union(&union(&left, &cur), &right);
-                        for (c, v) in s[a + stride * t].iter_mut().zip(u) {
-                            *c.get_mut() = v;
-                        }
+                        s[a + stride * t] = union(&union(&left, &cur), &right);
                         left = cur;
                         cur = right;
                     }
@@ -343,16 +389,24 @@ impl Local {
         // over the D axes.
         let hidden =
             2.0 * (D as f64).sqrt() * largest as f64 * (f64::powi(2.0, -23) + f64::EPSILON);
-        let boxes = &self.boxes;
+        // Each cell's bound once (the same for all its particles), then each particle's sum.
+        let boxes: &[CellBox] = boxes;
+        self.bounds.clear();
+        self.bounds.par_extend(
+            boxes
+                .par_iter()
+                .with_min_len(crate::parallel::LIGHT)
+                .map(bound::<D>),
+        );
+        let (bounds, cells) = (&self.bounds, &self.cells);
         let threshold = self.threshold();
         let stale = self
             .moved
             .par_iter_mut()
-            .zip(x.par_iter())
+            .zip(cells.par_iter())
             .with_min_len(crate::parallel::LIGHT)
-            .map(|(m, p)| {
-                let b: CellBox = std::array::from_fn(|k| boxes[cell_of(p)][k].load(Relaxed));
-                *m = up(*m as f64 + bound::<D>(&b) + hidden);
+            .map(|(m, &c)| {
+                *m = up(*m as f64 + bounds[c as usize] + hidden);
                 (*m as f64 > threshold) as usize
             })
             .sum();
@@ -398,6 +452,43 @@ mod tests {
         }
         for &f in &v {
             assert_eq!(value(key(f)).to_bits(), f.to_bits());
+        }
+    }
+
+    #[test]
+    fn branch_free_keys_are_the_keys_of_the_outward_roundings() {
+        let mut v = vec![
+            0.0f64,
+            -0.0,
+            1e-300,
+            -1e-300,
+            1e-45,
+            -1e-45,
+            f32::MIN_POSITIVE as f64,
+            f32::MAX as f64,
+            -(f32::MAX as f64),
+            f32::MAX as f64 * (1.0 + 1e-9),
+            -(f32::MAX as f64) * (1.0 + 1e-9),
+            1e300,
+            -1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            0.1,
+            -0.1,
+            1.0,
+            -1.0,
+        ];
+        let mut uniform = crate::math::uniform(0x2545_f491_4f6c_dd1d);
+        for _ in 0..100_000 {
+            let (u, s) = (uniform(), uniform());
+            // Magnitudes from 1e-50 to 1e50, both signs, and f32 values themselves.
+            let x = 10f64.powf(100.0 * u - 50.0) * if s < 0.5 { -1.0 } else { 1.0 };
+            v.push(x);
+            v.push(x as f32 as f64);
+        }
+        for &x in &v {
+            assert_eq!(key_up(x), key(up(x)), "{x:e}");
+            assert_eq!(key_down(x), key(down(x)), "{x:e}");
         }
     }
 
