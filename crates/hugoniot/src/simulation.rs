@@ -52,7 +52,7 @@ pub struct Simulation<const D: usize> {
     /// Summation density only: rho0 / (kernel sum at t = 0) per particle (see `evaluate`).
     density_scale: Vec<f64>,
     /// The strength state at the start of a step, and the velocity gradient there.
-    saved: SavedStrength,
+    saved: Vec<Saved<D>>,
     /// Number of EOS evaluations that hit the sound-speed floor (logged once).
     pub sound_speed_floor_hits: u64,
     /// Symmetry planes and the ghosts of the current evaluation.
@@ -142,7 +142,7 @@ impl<const D: usize> Simulation<D> {
             h_limits: sc.sph.h_limits,
             half: HalfStep::default(),
             density_scale: Vec::new(),
-            saved: SavedStrength::default(),
+            saved: Vec::new(),
             sound_speed_floor_hits: 0,
             symmetry: Symmetry::new(planes),
             wall_impulse: vec![vec![0.0; D]; walls.len()],
@@ -519,7 +519,6 @@ impl<const D: usize> Simulation<D> {
         let mut clock = Lap::start();
         if self.params.strength {
             // Predictor: S* from S_n with the velocity gradient at the start of the step.
-            self.save_strength();
             self.strength_step(dt, Stage::Predictor);
         }
         self.stage_times.constitutive += clock.lap();
@@ -616,36 +615,21 @@ impl<const D: usize> Simulation<D> {
             });
     }
 
-    fn save_strength(&mut self) {
-        // In place and in parallel: the buffers are reused, so the step neither allocates
-        // here nor holds two velocity-gradient copies at its peak.
-        let p = &self.particles;
-        let sv = &mut self.saved;
-        par_copy(&mut sv.stress_dev, &p.stress_dev);
-        par_copy(&mut sv.plastic_strain, &p.plastic_strain);
-        par_copy(&mut sv.plastic_strain_rate, &p.plastic_strain_rate);
-        par_copy(&mut sv.temperature, &p.temperature);
-        let g = &self.rates.grad_v;
-        sv.grad_v.resize(g.len(), [[0.0; 3]; 3]);
-        sv.grad_v
-            .par_iter_mut()
-            .zip(g.par_iter())
-            .with_min_len(crate::parallel::light(g.len()))
-            .for_each(|(s, g)| *s = pad3(g));
-    }
-
     /// Advance the deviatoric stress, plastic strain and temperature of every particle by
-    /// `dt` from the state saved at the start of the step (the strength hook,
-    /// `strength::update`): the predictor with the velocity gradient saved there, the
-    /// corrector with the mean of that and the current one. Both read the saved state and
-    /// write the particles, so the corrector needs no copy back of the saved state, and the
-    /// mean is taken particle by particle in the same parallel loop.
+    /// `dt` from the state at the start of the step (the strength hook,
+    /// `strength::update`). The predictor saves that state and the velocity gradient there
+    /// (in the same loop) and steps with that gradient; the corrector steps from the saved
+    /// state with the mean of the saved and the current gradient. Both write the particles,
+    /// so the corrector needs no copy back of the saved state.
     fn strength_step(&mut self, dt: f64, stage: Stage) {
         let mats = &self.materials;
         let p = &mut self.particles;
-        let sv = &self.saved;
         let now = &self.rates.grad_v;
-        let n = sv.grad_v.len();
+        let n = now.len();
+        let saved = &mut self.saved;
+        if stage == Stage::Predictor {
+            saved.resize(n, Saved::default());
+        }
         p.stress_dev[..n]
             .par_iter_mut()
             .zip(p.plastic_strain[..n].par_iter_mut())
@@ -654,34 +638,45 @@ impl<const D: usize> Simulation<D> {
             .zip(p.rho[..n].par_iter())
             .zip(p.material[..n].par_iter())
             .zip(p.damage[..n].par_iter())
-            .enumerate()
-            .for_each(|(i, ((((((s, eps), rate), temp), &rho), &m), &damage))| {
-                let mat = &mats[m as usize];
-                let mut st = StrengthState {
-                    stress_dev: sv.stress_dev[i],
-                    plastic_strain: sv.plastic_strain[i],
-                    plastic_strain_rate: sv.plastic_strain_rate[i],
-                    temperature: sv.temperature[i],
-                };
-                if damage >= 1.0 && matches!(mat.failure, Failure::MaxPrincipalStress { .. }) {
-                    st.stress_dev = [0.0; 6];
-                } else {
-                    let mut g = sv.grad_v[i];
-                    if stage == Stage::Corrector {
-                        let new = pad3(&now[i]);
-                        for a in 0..3 {
-                            for b in 0..3 {
-                                g[a][b] = 0.5 * (g[a][b] + new[a][b]);
+            .zip(saved[..n].par_iter_mut().zip(now.par_iter()))
+            .for_each(
+                |(((((((s, eps), rate), temp), &rho), &m), &damage), (sv, g_now))| {
+                    let mat = &mats[m as usize];
+                    if stage == Stage::Predictor {
+                        *sv = Saved {
+                            stress_dev: *s,
+                            plastic_strain: *eps,
+                            plastic_strain_rate: *rate,
+                            temperature: *temp,
+                            grad_v: *g_now,
+                        };
+                    }
+                    let mut st = StrengthState {
+                        stress_dev: sv.stress_dev,
+                        plastic_strain: sv.plastic_strain,
+                        plastic_strain_rate: sv.plastic_strain_rate,
+                        temperature: sv.temperature,
+                    };
+                    if damage >= 1.0 && matches!(mat.failure, Failure::MaxPrincipalStress { .. }) {
+                        st.stress_dev = [0.0; 6];
+                    } else {
+                        let mut g = pad3(&sv.grad_v);
+                        if stage == Stage::Corrector {
+                            let new = pad3(g_now);
+                            for a in 0..3 {
+                                for b in 0..3 {
+                                    g[a][b] = 0.5 * (g[a][b] + new[a][b]);
+                                }
                             }
                         }
+                        strength::update(&mat.strength, mat.specific_heat, rho, &g, dt, &mut st);
                     }
-                    strength::update(&mat.strength, mat.specific_heat, rho, &g, dt, &mut st);
-                }
-                *s = st.stress_dev;
-                *eps = st.plastic_strain;
-                *rate = st.plastic_strain_rate;
-                *temp = st.temperature;
-            });
+                    *s = st.stress_dev;
+                    *eps = st.plastic_strain;
+                    *rate = st.plastic_strain_rate;
+                    *temp = st.temperature;
+                },
+            );
     }
 
     /// `max_principal_stress` failure: a particle whose largest principal stress of
@@ -807,23 +802,27 @@ enum Stage {
     Corrector,
 }
 
-/// The strength state saved at the start of a step (the predictor and the corrector both
-/// start from it) and the velocity gradient there, padded to 3x3.
-#[derive(Debug, Clone, Default)]
-struct SavedStrength {
-    stress_dev: Vec<[f64; 6]>,
-    plastic_strain: Vec<f64>,
-    plastic_strain_rate: Vec<f64>,
-    temperature: Vec<f64>,
-    grad_v: Vec<[[f64; 3]; 3]>,
+/// A particle's strength state saved at the start of a step (the predictor and the
+/// corrector both start from it) and its velocity gradient there.
+#[derive(Debug, Clone, Copy)]
+struct Saved<const D: usize> {
+    stress_dev: [f64; 6],
+    plastic_strain: f64,
+    plastic_strain_rate: f64,
+    temperature: f64,
+    grad_v: [[f64; D]; D],
 }
 
-/// `dst` becomes a copy of `src`, in parallel blocks (reusing `dst`'s buffer).
-fn par_copy<T: Copy + Send + Sync + Default>(dst: &mut Vec<T>, src: &[T]) {
-    dst.resize(src.len(), T::default());
-    dst.par_chunks_mut(1 << 14)
-        .zip(src.par_chunks(1 << 14))
-        .for_each(|(d, s)| d.copy_from_slice(s));
+impl<const D: usize> Default for Saved<D> {
+    fn default() -> Self {
+        Saved {
+            stress_dev: [0.0; 6],
+            plastic_strain: 0.0,
+            plastic_strain_rate: 0.0,
+            temperature: 0.0,
+            grad_v: [[0.0; D]; D],
+        }
+    }
 }
 
 /// A D x D velocity gradient as 3x3 (zero outside the first D rows and columns: uniaxial
