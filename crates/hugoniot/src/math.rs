@@ -53,6 +53,15 @@ pub fn bounds<const D: usize>(
         .reduce(none, merge)
 }
 
+/// The largest of the values and 0 (NaN skipped, as `f64::max` skips it). In parallel.
+pub fn largest(v: &[f64]) -> f64 {
+    use rayon::prelude::*;
+    v.par_iter()
+        .with_min_len(crate::parallel::LIGHT)
+        .cloned()
+        .reduce(|| 0.0, f64::max)
+}
+
 /// The diagonal of the box that bounds the vectors (0 for none; NaN components are
 /// skipped). In parallel.
 pub fn spread<const D: usize>(items: impl ParallelIterator<Item = Vector<D>>) -> f64 {

@@ -312,7 +312,7 @@ impl<const D: usize> Simulation<D> {
         let mut clock = Lap::start();
         self.update_h();
         let n = self.particles.len();
-        let h_max = self.particles.h.iter().cloned().fold(0.0, f64::max);
+        let h_max = crate::math::largest(&self.particles.h);
         let range = crate::kernel::SUPPORT * h_max;
         self.symmetry.clear();
         if !self.symmetry.is_empty() {

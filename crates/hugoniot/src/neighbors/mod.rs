@@ -119,14 +119,8 @@ impl<const D: usize> CellGrid<D> {
     /// `with_reach` in this grid's buffers: a grid kept between steps (`Pooled`) bins the
     /// particles again without allocating once its buffers are large enough.
     pub fn rebuild(&mut self, x: &[[f64; D]], cell: f64, reach: usize) {
-        let mut lo = [f64::INFINITY; D];
-        let mut hi = [f64::NEG_INFINITY; D];
-        for p in x {
-            for k in 0..D {
-                lo[k] = lo[k].min(p[k]);
-                hi[k] = hi[k].max(p[k]);
-            }
-        }
+        let (mut lo, mut hi) =
+            crate::math::bounds(x.par_iter().with_min_len(crate::parallel::LIGHT).copied());
         if x.is_empty() {
             lo = [0.0; D];
             hi = [0.0; D];
@@ -759,7 +753,7 @@ impl NeighborList {
             self.skin = Some(sk);
             return false;
         }
-        let h_max = hr.iter().cloned().fold(0.0f64, f64::max);
+        let h_max = crate::math::largest(hr);
         let inner = if no_ghosts {
             INNER * skin * SUPPORT * h_max
         } else {
@@ -976,7 +970,7 @@ impl NeighborList {
 /// The cell grid of a search for the pairs within the support plus `delta`: cells of half
 /// the largest reach, a query covering two cells each way.
 fn search_grid<const D: usize>(x: &[[f64; D]], h: &[f64], delta: f64) -> Pooled<CellGrid<D>> {
-    let h_max = h.iter().cloned().fold(0.0f64, f64::max);
+    let h_max = crate::math::largest(h);
     let cell = (0.5 * (SUPPORT * h_max + delta)).max(f64::MIN_POSITIVE);
     CellGrid::pooled(x, cell, 2)
 }

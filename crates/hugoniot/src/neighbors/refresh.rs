@@ -252,7 +252,7 @@ impl Local {
         h: &[f64],
     ) -> Option<([f64; D], f64, [usize; D], usize)> {
         let n = x.len();
-        let h_max = h.par_iter().cloned().reduce(|| 0.0, f64::max);
+        let h_max = crate::math::largest(h);
         let edge = SUPPORT * h_max + self.margin;
         let (lo, hi) =
             crate::math::bounds(x.par_iter().with_min_len(crate::parallel::LIGHT).copied());
