@@ -80,7 +80,14 @@ fn allocations(f: impl FnOnce()) -> Calls {
 
 /// `warm` steps (the buffers grow to their size), then the allocator calls of the next
 /// `steps` steps, all on a 1-thread pool; and the particles in contact with a wall then.
-fn allocations_per_step<const D: usize>(text: &str, warm: usize, steps: usize) -> (Calls, usize) {
+/// The allocations of `steps` steps after `warm`, the particles in contact with a wall at
+/// the end, and the neighbour lists searched again one by one in the steps measured (the
+/// refresh of `NeighborList::refresh`).
+fn allocations_per_step<const D: usize>(
+    text: &str,
+    warm: usize,
+    steps: usize,
+) -> (Calls, usize, u64) {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
@@ -95,13 +102,14 @@ fn allocations_per_step<const D: usize>(text: &str, warm: usize, steps: usize) -
         for _ in 0..warm {
             step(&mut sim);
         }
+        let refreshed = sim.neighbors.refreshed_count();
         let n = allocations(|| {
             for _ in 0..steps {
                 step(&mut sim);
             }
         });
         let contacts = sim.wall_samples.iter().map(|s| s.contacts).sum();
-        (n, contacts)
+        (n, contacts, sim.neighbors.refreshed_count() - refreshed)
     })
 }
 
@@ -117,7 +125,7 @@ fn bird(skin: f64) -> String {
 #[test]
 fn a_bird_on_a_mirror_wall_steps_without_allocating() {
     for skin in [0.0, 0.1] {
-        let (n, contacts) = allocations_per_step::<3>(&bird(skin), 20, 30);
+        let (n, contacts, _) = allocations_per_step::<3>(&bird(skin), 20, 30);
         println!("skin {skin}: {n:?} in 30 steps, {contacts} particles in contact");
         assert!(contacts > 0, "the test must run with the bird on the wall");
         assert_eq!(n.new, 0, "skin {skin}: {n:?} in 30 steps");
@@ -126,7 +134,8 @@ fn a_bird_on_a_mirror_wall_steps_without_allocating() {
 }
 
 /// 2D plane strain: a steel block with strength on a penalty wall, with the artificial
-/// stress (its tensor field is rebuilt at every evaluation) and XSPH.
+/// stress (its tensor field is rebuilt at every evaluation) and XSPH. No ghosts: its
+/// lists are refreshed (searched again one by one where the block deforms).
 #[test]
 fn a_block_on_a_penalty_wall_with_artificial_stress_steps_without_allocating() {
     let text = r#"
@@ -150,9 +159,12 @@ point = [0.0, 0.0]
 normal = [0.0, 1.0]
 contact = { model = "penalty" }
 "#;
-    let (n, contacts) = allocations_per_step::<2>(text, 40, 30);
-    println!("{n:?} in 30 steps, {contacts} particles in contact");
+    let (n, contacts, refreshed) = allocations_per_step::<2>(text, 40, 30);
+    println!("{n:?} in 30 steps, {contacts} particles in contact, {refreshed} lists refreshed");
     assert!(contacts > 0, "the test must run with the block on the wall");
+    // No ghosts: the lists are searched again only where the block deforms, and those
+    // steps must not allocate either.
+    assert!(refreshed > 0, "the test must run the neighbour refresh");
     assert_eq!(n.new, 0, "{n:?} in 30 steps");
     assert!(n.resized < 10, "{n:?} in 30 steps");
 }
