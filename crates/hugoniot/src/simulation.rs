@@ -643,20 +643,15 @@ impl<const D: usize> Simulation<D> {
                 |(((((((s, eps), rate), temp), &rho), &m), &damage), (sv, g_now))| {
                     let mat = &mats[m as usize];
                     if stage == Stage::Predictor {
-                        *sv = Saved {
+                        sv.state = StrengthState {
                             stress_dev: *s,
                             plastic_strain: *eps,
                             plastic_strain_rate: *rate,
                             temperature: *temp,
-                            grad_v: *g_now,
                         };
+                        sv.grad_v = *g_now;
                     }
-                    let mut st = StrengthState {
-                        stress_dev: sv.stress_dev,
-                        plastic_strain: sv.plastic_strain,
-                        plastic_strain_rate: sv.plastic_strain_rate,
-                        temperature: sv.temperature,
-                    };
+                    let mut st = sv.state;
                     if damage >= 1.0 && matches!(mat.failure, Failure::MaxPrincipalStress { .. }) {
                         st.stress_dev = [0.0; 6];
                     } else {
@@ -806,20 +801,14 @@ enum Stage {
 /// corrector both start from it) and its velocity gradient there.
 #[derive(Debug, Clone, Copy)]
 struct Saved<const D: usize> {
-    stress_dev: [f64; 6],
-    plastic_strain: f64,
-    plastic_strain_rate: f64,
-    temperature: f64,
+    state: StrengthState,
     grad_v: [[f64; D]; D],
 }
 
 impl<const D: usize> Default for Saved<D> {
     fn default() -> Self {
         Saved {
-            stress_dev: [0.0; 6],
-            plastic_strain: 0.0,
-            plastic_strain_rate: 0.0,
-            temperature: 0.0,
+            state: StrengthState::default(),
             grad_v: [[0.0; D]; D],
         }
     }
