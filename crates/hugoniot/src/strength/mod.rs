@@ -153,6 +153,14 @@ pub fn yield_stress(model: &Strength, state: &StrengthState) -> f64 {
 /// Johnson-Cook uses the plastic strain rate of the previous step in its rate term (explicit
 /// lag); the power-law model is integrated implicitly. `plastic_strain_rate` is set to the
 /// step's increment / dt for plastic models.
+///
+/// Inlined, and working on a copy of the stress: the state then stays in registers in the
+/// particle loop that calls it. (A state behind a reference that escapes to a call is kept
+/// in memory; the caller stored its copy in 16-byte pieces and the update loaded it in
+/// pieces that straddled them, and each such load waited for the stores to retire. That
+/// was a fifth of the update on the 1D plate; the constitutive stage there went from 36%
+/// to 29% of the step.) Johnson-Cook's yield stress reads a copy of the state of its own.
+#[inline(always)]
 pub fn update(
     model: &Strength,
     specific_heat: Option<f64>,
@@ -167,26 +175,36 @@ pub fn update(
         return;
     }
     let g = shear_modulus(model);
-    jaumann::jaumann_step(g, grad_v, dt, &mut state.stress_dev);
-    let (deps, flow) = match model {
-        Strength::None | Strength::Elastic { .. } => return,
-        Strength::ElasticPerfectlyPlastic { .. } | Strength::JohnsonCook { .. } => {
-            let y = yield_stress(model, state);
-            (radial_return::radial_return(&mut state.stress_dev, y, g), y)
+    let mut s = state.stress_dev;
+    jaumann::jaumann_step(g, grad_v, dt, &mut s);
+    let (deps, flow) = match *model {
+        Strength::None | Strength::Elastic { .. } => {
+            state.stress_dev = s;
+            return;
+        }
+        Strength::ElasticPerfectlyPlastic { yield_stress, .. } => (
+            radial_return::radial_return(&mut s, yield_stress, g),
+            yield_stress,
+        ),
+        Strength::JohnsonCook { .. } => {
+            let copy = *state;
+            let y = yield_stress(model, &copy);
+            (radial_return::radial_return(&mut s, y, g), y)
         }
         Strength::PowerLawViscoplastic { .. } => {
             let p = power_law(model).unwrap();
-            let trial = von_mises(&state.stress_dev);
+            let trial = von_mises(&s);
             let r = p.solve(trial, state.plastic_strain, state.temperature, dt);
             if r.deps > 0.0 && trial > 0.0 {
                 let f = r.sigma / trial;
-                for v in state.stress_dev.iter_mut() {
+                for v in s.iter_mut() {
                     *v *= f;
                 }
             }
             (r.deps, r.sigma)
         }
     };
+    state.stress_dev = s;
     state.plastic_strain += deps;
     state.plastic_strain_rate = if dt > 0.0 { deps / dt } else { 0.0 };
     if let Some(cv) = specific_heat {

@@ -9,6 +9,7 @@ use crate::particles::double_dot;
 /// Returns `s` to the yield surface of radius `y` (Pa) and gives the equivalent plastic
 /// strain increment (sigma_eq - Y)/(3G), zero when the trial state is elastic.
 /// A non-positive `y` (e.g. at melt) zeroes `s`.
+#[inline]
 pub fn radial_return(s: &mut [f64; 6], y: f64, g: f64) -> f64 {
     let y = y.max(0.0);
     // The elastic test on sigma_eq^2 = 3/2 S:S, before the square root: an elastic
