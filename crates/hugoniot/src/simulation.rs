@@ -217,49 +217,79 @@ impl<const D: usize> Simulation<D> {
 
     /// Pressure and sound speed from the EOS at each particle's (rho, e).
     pub fn update_eos(&mut self) {
+        use crate::eos::{mie_gruneisen, Eos, EosState};
+        const L: usize = mie_gruneisen::LANES;
         let mats = &self.materials;
         let p = &mut self.particles;
         let hits: u64 = p
             .pressure
-            .par_iter_mut()
-            .zip(p.sound_speed.par_iter_mut())
-            .zip(p.rho.par_iter())
-            .zip(p.e.par_iter())
-            .zip(p.material.par_iter())
-            .zip(p.damage.par_iter_mut())
-            .map(|(((((pr, c), &rho), &e), &m), damage)| {
-                let mat = &mats[m as usize];
-                let s = mat.eos.evaluate(mat.density, rho, e);
-                let mut pressure = s.pressure;
-                match mat.failure {
-                    Failure::None => {}
-                    // Cavitation / tensile failure: the pressure cannot fall below the
-                    // cutoff; the particle is marked where the cutoff acts.
-                    Failure::PressureCutoff { min_pressure } => {
-                        if pressure < min_pressure {
-                            pressure = min_pressure;
-                            *damage = 1.0;
-                        }
+            .par_chunks_mut(L)
+            .zip(p.sound_speed.par_chunks_mut(L))
+            .zip(p.rho.par_chunks(L))
+            .zip(p.e.par_chunks(L))
+            .zip(p.material.par_chunks(L))
+            .zip(p.damage.par_chunks_mut(L))
+            .map(|(((((pr, c), rho), e), m), damage)| {
+                // The chunk's pressures and c^2 before the floor: as vectors where its
+                // particles share one Mie-Gruneisen material (the same bits), else one by
+                // one.
+                let mut raw = [[0.0; L]; 2];
+                let first = &mats[m[0] as usize];
+                let shared = m.iter().all(|&k| k == m[0]);
+                match (
+                    &first.eos,
+                    <&[f64; L]>::try_from(rho),
+                    <&[f64; L]>::try_from(e),
+                ) {
+                    (&Eos::MieGruneisen { c0, s, gamma0, a }, Ok(rho), Ok(e)) if shared => {
+                        mie_gruneisen::lanes([c0, s, gamma0, a, first.density], rho, e, &mut raw);
                     }
-                    // A failed particle carries no tension.
-                    Failure::MaxPrincipalStress { .. } => {
-                        if *damage >= 1.0 {
-                            pressure = pressure.max(0.0);
+                    _ => {
+                        for q in 0..m.len() {
+                            let mat = &mats[m[q] as usize];
+                            (raw[0][q], raw[1][q]) = mat.eos.unfloored(mat.density, rho[q], e[q]);
                         }
                     }
                 }
-                *pr = pressure;
-                // With strength the signal is the longitudinal wave:
-                // c_L^2 = c^2 + (4/3) G / rho (the time step and the viscosity use it).
-                let g = if *damage >= 1.0
-                    && matches!(mat.failure, Failure::MaxPrincipalStress { .. })
-                {
-                    0.0
-                } else {
-                    mat.strength.shear_modulus()
-                };
-                *c = (s.sound_speed_sq + 4.0 * g / (3.0 * rho)).sqrt();
-                s.floored as u64
+                let mut hits = 0;
+                for q in 0..m.len() {
+                    let mat = &mats[m[q] as usize];
+                    let floor = mat.eos.sound_speed_sq_floor(mat.density);
+                    let s = EosState::floored_at(raw[0][q], raw[1][q], floor);
+                    let damage = &mut damage[q];
+                    let rho = rho[q];
+                    let mut pressure = s.pressure;
+                    match mat.failure {
+                        Failure::None => {}
+                        // Cavitation / tensile failure: the pressure cannot fall below the
+                        // cutoff; the particle is marked where the cutoff acts.
+                        Failure::PressureCutoff { min_pressure } => {
+                            if pressure < min_pressure {
+                                pressure = min_pressure;
+                                *damage = 1.0;
+                            }
+                        }
+                        // A failed particle carries no tension.
+                        Failure::MaxPrincipalStress { .. } => {
+                            if *damage >= 1.0 {
+                                pressure = pressure.max(0.0);
+                            }
+                        }
+                    }
+                    pr[q] = pressure;
+                    // With strength the signal is the longitudinal wave:
+                    // c_L^2 = c^2 + (4/3) G / rho (the time step and the viscosity use it).
+                    let g = if *damage >= 1.0
+                        && matches!(mat.failure, Failure::MaxPrincipalStress { .. })
+                    {
+                        0.0
+                    } else {
+                        mat.strength.shear_modulus()
+                    };
+                    c[q] = (s.sound_speed_sq + 4.0 * g / (3.0 * rho)).sqrt();
+                    hits += s.floored as u64;
+                }
+                hits
             })
             .sum();
         self.sound_speed_floor_hits += hits;

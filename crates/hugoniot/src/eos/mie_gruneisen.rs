@@ -26,6 +26,7 @@
 /// The singular compression of the linear Us-up Hugoniot, `mu_max = 1/(s - 1)` (where
 /// `1 - (s - 1) mu = 0`, i.e. `rho/rho0 = s/(s - 1)`, the limiting shock compression);
 /// `None` for `s <= 1`, where the denominator never vanishes in compression.
+#[inline]
 pub fn singular_compression(s: f64) -> Option<f64> {
     (s > 1.0).then(|| 1.0 / (s - 1.0))
 }
@@ -38,6 +39,7 @@ pub fn singular_compression(s: f64) -> Option<f64> {
 pub const COMPRESSION_CLAMP_FRACTION: f64 = 0.99;
 
 /// The compression actually used: `mu` clamped at `COMPRESSION_CLAMP_FRACTION * mu_max`.
+#[inline]
 pub fn clamped_compression(s: f64, mu: f64) -> f64 {
     match singular_compression(s) {
         Some(mu_max) => mu.min(COMPRESSION_CLAMP_FRACTION * mu_max),
@@ -49,6 +51,7 @@ pub fn clamped_compression(s: f64, mu: f64) -> f64 {
 /// (PHYSICS.md section 5; seed 000 eq. 9-11): `rho0 c0^2 mu (1 + mu)/(1 - (s - 1) mu)^2`
 /// for mu > 0, `rho0 c0^2 mu` for mu <= 0. On the Hugoniot state of particle velocity up
 /// this equals `rho0 (c0 + s up) up`. `mu` must already be clamped (see [`clamped_compression`]).
+#[inline]
 pub fn hugoniot_pressure(rho0: f64, c0: f64, s: f64, mu: f64) -> f64 {
     let k = rho0 * c0 * c0;
     if mu > 0.0 {
@@ -61,6 +64,7 @@ pub fn hugoniot_pressure(rho0: f64, c0: f64, s: f64, mu: f64) -> f64 {
 
 /// `d p_H / d mu`, Pa: `rho0 c0^2 (1 + (s + 1) mu)/(1 - (s - 1) mu)^3` for mu > 0,
 /// `rho0 c0^2` for mu <= 0 (continuous at mu = 0).
+#[inline]
 pub fn hugoniot_pressure_slope(rho0: f64, c0: f64, s: f64, mu: f64) -> f64 {
     let k = rho0 * c0 * c0;
     if mu > 0.0 {
@@ -76,6 +80,7 @@ pub fn hugoniot_pressure_slope(rho0: f64, c0: f64, s: f64, mu: f64) -> f64 {
 /// `dp/drho|_e = [f' p_H + f p_H' + a rho0 e]/rho0`, `f = 1 - gamma eta/2`,
 /// `f' = -(a eta + gamma/(1 + mu)^2)/2`, and `dp/de|_rho = gamma rho0`.
 /// Requires rho > 0.
+#[inline]
 pub fn pressure_and_sound_speed_sq(
     c0: f64,
     s: f64,
@@ -98,9 +103,90 @@ pub fn pressure_and_sound_speed_sq(
     (pressure, dp_drho + pressure / (rho * rho) * dp_de)
 }
 
+/// Particles of one material side by side in [`lanes`].
+pub const LANES: usize = 8;
+
+/// [`pressure_and_sound_speed_sq`] of `LANES` particles of one material at once:
+/// `out[0]` the pressures, `out[1]` the squared sound speeds. The same expression lane by
+/// lane, whose branches the compiler turns into selects, so the same bits as one by one on
+/// every instruction set (`isa::lane_dispatch`); as vectors its divisions overlap, where one
+/// particle at a time waits for each (a chain of four).
+#[inline(always)]
+fn lanes_body(param: [f64; 5], rho: &[f64; LANES], e: &[f64; LANES], out: &mut [[f64; LANES]; 2]) {
+    let [c0, s, gamma0, a, rho0] = param;
+    for l in 0..LANES {
+        let (p, c2) = pressure_and_sound_speed_sq(c0, s, gamma0, a, rho0, rho[l], e[l]);
+        out[0][l] = p;
+        out[1][l] = c2;
+    }
+}
+
+crate::physics::isa::lane_dispatch! {
+    fn lanes_isa<>(
+        param: [f64; 5],
+        rho: &[f64; LANES],
+        e: &[f64; LANES],
+        out: &mut [[f64; LANES]; 2],
+    ) => lanes_body
+}
+
+/// [`pressure_and_sound_speed_sq`] of `LANES` particles of one material (parameters
+/// `c0, s, gamma0, a, rho0`), as vectors where the CPU has them: `out[0]` the pressures,
+/// `out[1]` the unfloored squared sound speeds.
+pub fn lanes(param: [f64; 5], rho: &[f64; LANES], e: &[f64; LANES], out: &mut [[f64; LANES]; 2]) {
+    lanes_isa(param, rho, e, out);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The lanes give the bits of one particle at a time on every instruction set the CPU
+    /// has: in tension and compression, at and beyond the clamp, with a volume correction,
+    /// and for a NaN density.
+    #[test]
+    fn lanes_are_the_scalar_bits_on_every_instruction_set() {
+        use crate::physics::isa::{force_isa, Isa};
+        let mut rho = Vec::new();
+        let mut e = Vec::new();
+        for k in 0..200 {
+            // 0.3 rho0 to 4.2 rho0 (Al 2024's clamp is at 3.9), energies of both signs.
+            rho.push(RHO0 * (0.3 + 0.0195 * k as f64));
+            e.push(1e5 * ((k as f64) * 0.37).sin() * (k % 7) as f64);
+        }
+        rho.extend([RHO0, f64::NAN, RHO0 * (1.0 + 1e-300), RHO0 * S / (S - 1.0)]);
+        e.extend([0.0, 1e3, -0.0, 5e5]);
+        while rho.len() % LANES != 0 {
+            rho.push(RHO0 * 1.1);
+            e.push(2e4);
+        }
+        for a in [0.0, 0.48] {
+            let param = [C0, S, G0, a, RHO0];
+            for isa in [Isa::Baseline, Isa::Avx2, Isa::Avx512] {
+                force_isa(Some(isa));
+                for (rc, ec) in rho.chunks(LANES).zip(e.chunks(LANES)) {
+                    let mut out = [[0.0; LANES]; 2];
+                    lanes(
+                        param,
+                        rc.try_into().unwrap(),
+                        ec.try_into().unwrap(),
+                        &mut out,
+                    );
+                    for l in 0..LANES {
+                        let (p, c2) = pressure_and_sound_speed_sq(C0, S, G0, a, RHO0, rc[l], ec[l]);
+                        assert_eq!(
+                            (out[0][l].to_bits(), out[1][l].to_bits()),
+                            (p.to_bits(), c2.to_bits()),
+                            "{isa:?} rho {} e {}",
+                            rc[l],
+                            ec[l]
+                        );
+                    }
+                }
+            }
+            force_isa(None);
+        }
+    }
 
     // Al 2024, seed 000 Table 1.
     const RHO0: f64 = 2785.0;

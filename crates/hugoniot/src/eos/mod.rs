@@ -55,6 +55,28 @@ pub struct EosState {
     pub floored: bool,
 }
 
+impl EosState {
+    /// The state of pressure `pressure` and unfloored c^2 `c2`, with c^2 raised to `floor`
+    /// where it is below it (or not a number).
+    #[inline]
+    pub fn floored_at(pressure: f64, c2: f64, floor: f64) -> EosState {
+        // `!(c2 >= floor)` also catches a NaN c^2.
+        if c2 >= floor {
+            EosState {
+                pressure,
+                sound_speed_sq: c2,
+                floored: false,
+            }
+        } else {
+            EosState {
+                pressure,
+                sound_speed_sq: floor,
+                floored: true,
+            }
+        }
+    }
+}
+
 /// The sound-speed floor as a fraction of [`Eos::reference_sound_speed`]: c is kept at or
 /// above 0.1% of the reference. No model here reaches it in a state its fit covers; it is
 /// hit in deep tension (stiffened gas near e = 0, Mie-Gruneisen far beyond spall) and
@@ -73,7 +95,15 @@ impl Eos {
     /// (`floored` says when); the pressure is never altered here (a pressure cutoff is the
     /// failure model's business).
     pub fn evaluate(&self, rho0: f64, rho: f64, e: f64) -> EosState {
-        let (pressure, c2) = match *self {
+        let (pressure, c2) = self.unfloored(rho0, rho, e);
+        EosState::floored_at(pressure, c2, self.sound_speed_sq_floor(rho0))
+    }
+
+    /// The model's pressure (Pa) and squared sound speed (m^2/s^2) before the floor (see
+    /// [`Eos::evaluate`]).
+    #[inline]
+    pub fn unfloored(&self, rho0: f64, rho: f64, e: f64) -> (f64, f64) {
+        match *self {
             Eos::MieGruneisen { c0, s, gamma0, a } => {
                 mie_gruneisen::pressure_and_sound_speed_sq(c0, s, gamma0, a, rho0, rho, e)
             }
@@ -86,21 +116,6 @@ impl Eos {
             Eos::IdealGas { gamma } => ideal_gas::pressure_and_sound_speed_sq(gamma, rho, e),
             Eos::StiffenedGas { gamma, p_inf } => {
                 stiffened_gas::pressure_and_sound_speed_sq(gamma, p_inf, rho, e)
-            }
-        };
-        let floor = self.sound_speed_sq_floor(rho0);
-        // `!(c2 >= floor)` also catches a NaN c^2.
-        if c2 >= floor {
-            EosState {
-                pressure,
-                sound_speed_sq: c2,
-                floored: false,
-            }
-        } else {
-            EosState {
-                pressure,
-                sound_speed_sq: floor,
-                floored: true,
             }
         }
     }
