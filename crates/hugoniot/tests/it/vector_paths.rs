@@ -191,3 +191,77 @@ fn every_vector_path_gives_the_same_bits() {
         }
     }
 }
+
+/// Three materials side by side, so that the EOS's chunks of eight (`Simulation::update_eos`)
+/// come whole and of one Mie-Gruneisen material (as vectors), across two materials, of a
+/// Tait material and short at the end (one by one).
+const THREE_MATERIALS: &str = r#"
+title = "three materials"
+dimension = 1
+[time]
+end = 1.0e-7
+[materials.al]
+density = 2785.0
+eos = { model = "mie_gruneisen", c0 = 5328.0, s = 1.338, gamma0 = 2.0 }
+[materials.cu]
+density = 8930.0
+eos = { model = "mie_gruneisen", c0 = 3940.0, s = 1.489, gamma0 = 2.02, a = 0.47 }
+[materials.fluid]
+density = 1000.0
+eos = { model = "tait", c0 = 1480.0, gamma = 7.0 }
+[[bodies]]
+name = "a"
+material = "al"
+shape = { box = { min = [0.0], max = [13.0e-3] } }
+spacing = 1.0e-3
+[[bodies]]
+name = "b"
+material = "cu"
+shape = { box = { min = [13.0e-3], max = [24.0e-3] } }
+spacing = 1.0e-3
+[[bodies]]
+name = "c"
+material = "fluid"
+shape = { box = { min = [24.0e-3], max = [31.0e-3] } }
+spacing = 1.0e-3
+"#;
+
+/// Every particle gets its own material's EOS, bit for bit, on every instruction set:
+/// where its chunk of eight is computed as vectors and where one by one.
+#[test]
+fn the_eos_of_each_particle_whatever_its_chunk() {
+    use hugoniot::simulation::Simulation;
+    let mut sim = Simulation::<1>::new(&load(THREE_MATERIALS)).unwrap();
+    let n = sim.particles.len();
+    assert_eq!(n, 31, "13 + 11 + 7 particles");
+    assert!(n % 8 != 0, "a short chunk at the end");
+    // Densities from tension to strong compression, energies of both signs.
+    for i in 0..n {
+        let m = &sim.materials[sim.particles.material[i] as usize];
+        let k = i as f64;
+        sim.particles.rho[i] = m.density * (0.8 + 0.6 * (0.37 * k).sin().abs());
+        sim.particles.e[i] = 2e5 * (0.71 * k).cos();
+    }
+    for isa in [Isa::Baseline, Isa::Avx2, Isa::Avx512] {
+        force_isa(Some(isa));
+        sim.particles
+            .pressure
+            .iter_mut()
+            .for_each(|p| *p = f64::NAN);
+        sim.update_eos();
+        for i in 0..n {
+            let p = &sim.particles;
+            let m = &sim.materials[p.material[i] as usize];
+            let s = m.eos.evaluate(m.density, p.rho[i], p.e[i]);
+            // No strength and no failure: c = sqrt(c^2 + 0).
+            let c = (s.sound_speed_sq + 0.0 / (3.0 * p.rho[i])).sqrt();
+            assert_eq!(
+                (p.pressure[i].to_bits(), p.sound_speed[i].to_bits()),
+                (s.pressure.to_bits(), c.to_bits()),
+                "{isa:?}: particle {i} ({})",
+                m.name
+            );
+        }
+    }
+    force_isa(None);
+}
