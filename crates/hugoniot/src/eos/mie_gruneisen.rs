@@ -156,7 +156,7 @@ mod tests {
         }
         rho.extend([RHO0, f64::NAN, RHO0 * (1.0 + 1e-300), RHO0 * S / (S - 1.0)]);
         e.extend([0.0, 1e3, -0.0, 5e5]);
-        while rho.len() % LANES != 0 {
+        while !rho.len().is_multiple_of(LANES) {
             rho.push(RHO0 * 1.1);
             e.push(2e4);
         }

@@ -234,7 +234,7 @@ fn the_eos_of_each_particle_whatever_its_chunk() {
     let mut sim = Simulation::<1>::new(&load(THREE_MATERIALS)).unwrap();
     let n = sim.particles.len();
     assert_eq!(n, 31, "13 + 11 + 7 particles");
-    assert!(n % 8 != 0, "a short chunk at the end");
+    assert!(!n.is_multiple_of(8), "a short chunk at the end");
     // Densities from tension to strong compression, energies of both signs.
     for i in 0..n {
         let m = &sim.materials[sim.particles.material[i] as usize];
