@@ -8,7 +8,9 @@
 //! 2. a plain model of pass 2 (strength, gradient correction, cubic spline, Monaghan
 //!    viscosity; one chunk of lanes at a time, as the real pass) in f64 and in f32: what
 //!    single precision would give;
-//! 3. its gather alone: from one array per quantity, from one 192-byte row per particle, and
+//! 3. a plain model of pass 1 (the kernel, the velocity-gradient and correction sums) in
+//!    f64 and in f32;
+//! 4. pass 2's model's gather alone: from one array per quantity, from one 192-byte row per particle, and
 //!    with every neighbour index folded into the first 256 particles (all the data in the
 //!    caches): whether the gather waits on memory or on its own instructions.
 //!
@@ -323,6 +325,141 @@ macro_rules! model {
                 }
             }
 
+            /// Pass 1's partial sums: A = sum V v_ij (x) g and M = -sum V x_ij (x) g.
+            pub struct Sums1 {
+                a: [[[T; W]; 3]; 3],
+                m: [[[T; W]; 3]; 3],
+            }
+
+            /// A plain model of pass 1 over one chunk (the kernel, A and M), as the real
+            /// pass forms it.
+            #[inline(always)]
+            fn pass1_chunk(d: &Data, i: usize, idx: &[u32], ln: &mut Lanes, s1: &mut Sums1) {
+                let len = idx.len();
+                let (xi, vi, ri) = (d.x[i], d.v[i], d.rec[i]);
+                let n = d.x.len().min(d.v.len()).min(d.rec.len());
+                assert!(
+                    idx.iter().all(|&j| (j as usize) < n),
+                    "a neighbour beyond the arrays"
+                );
+                for (q, &j) in idx.iter().enumerate() {
+                    let j = j as usize;
+                    // SAFETY: j < n, checked above.
+                    let (xj, vj, rj) = unsafe {
+                        (
+                            d.x.get_unchecked(j),
+                            d.v.get_unchecked(j),
+                            d.rec.get_unchecked(j),
+                        )
+                    };
+                    for a in 0..3 {
+                        ln.x[a][q] = (xi[a] - xj[a]) as T;
+                        ln.v[a][q] = vi[a] - vj[a];
+                    }
+                    ln.h[q] = 0.5 * (ri[0] + rj[0]);
+                    ln.rho[q] = rj[2];
+                    ln.m[q] = rj[3];
+                }
+                for q in 0..len {
+                    let r2 =
+                        ln.x[0][q] * ln.x[0][q] + ln.x[1][q] * ln.x[1][q] + ln.x[2][q] * ln.x[2][q];
+                    let r = r2.sqrt();
+                    ln.r[q] = r;
+                    let h = ln.h[q];
+                    let rs = if r > 0.0 { r } else { 1.0 };
+                    let hr = h * rs;
+                    let rho = ln.rho[q];
+                    let inv = 1.0 / (hr * rho);
+                    let ihr = inv * rho;
+                    ln.ih[q] = ihr * rs;
+                    ln.ir[q] = ihr * h;
+                    ln.irb[q] = inv * hr;
+                }
+                let sigma = std::f64::consts::FRAC_1_PI as T;
+                for q in 0..len {
+                    let ih = ln.ih[q];
+                    let u = ln.r[q] * ih;
+                    let a = (2.0 - u).max(0.0);
+                    let b = (1.0 - u).max(0.0);
+                    let shape = 0.25 * a * a * a - b * b * b;
+                    let ds = -0.75 * a * a + 3.0 * b * b;
+                    let norm = sigma * ih * ih * ih;
+                    ln.iden[q] = norm * shape;
+                    let g = norm * ih * ds * ln.ir[q];
+                    ln.f[q] = if ln.r[q] > 0.0 { g } else { 0.0 };
+                }
+                for q in 0..len {
+                    ln.irr[q] = ln.m[q] * ln.irb[q] * ln.f[q];
+                }
+                let end = len.div_ceil(W) * W;
+                for q in len..end {
+                    ln.irr[q] = 0.0;
+                    for a in 0..3 {
+                        ln.x[a][q] = 0.0;
+                        ln.v[a][q] = 0.0;
+                    }
+                }
+                for a in 0..3 {
+                    let mut sa = s1.a[a];
+                    for blk in (0..end).step_by(W) {
+                        for l in 0..W {
+                            let q = blk + l;
+                            let va = ln.irr[q] * ln.v[a][q];
+                            for b in 0..3 {
+                                sa[b][l] += va * ln.x[b][q];
+                            }
+                        }
+                    }
+                    s1.a[a] = sa;
+                }
+                let mut sm = s1.m;
+                for blk in (0..end).step_by(W) {
+                    for l in 0..W {
+                        let q = blk + l;
+                        let vf = ln.irr[q];
+                        for a in 0..3 {
+                            let xa = vf * ln.x[a][q];
+                            for b in a..3 {
+                                sm[a][b][l] -= xa * ln.x[b][q];
+                            }
+                        }
+                    }
+                }
+                s1.m = sm;
+            }
+
+            #[cfg_attr(target_arch = "x86_64", target_feature(enable = "avx2,avx"))]
+            unsafe fn particle1(
+                d: &Data,
+                i: usize,
+                list: &[u32],
+                ln: &mut Lanes,
+                s1: &mut Sums1,
+            ) -> f64 {
+                s1.a = [[[0.0; W]; 3]; 3];
+                s1.m = [[[0.0; W]; 3]; 3];
+                for c in list.chunks(CHUNK) {
+                    pass1_chunk(d, i, c, ln, s1);
+                }
+                (s1.a[0][1].iter().sum::<T>() + s1.m[0][0].iter().sum::<T>()) as f64
+            }
+
+            /// Pass 1's model over every particle; the seconds it took and a checksum.
+            pub fn run1(d: &Data, lists: &[Vec<u32>]) -> (f64, f64) {
+                let mut ln = Lanes::new();
+                let mut s1 = Sums1 {
+                    a: [[[0.0; W]; 3]; 3],
+                    m: [[[0.0; W]; 3]; 3],
+                };
+                let t0 = std::time::Instant::now();
+                let mut sum = 0.0;
+                for (i, l) in lists.iter().enumerate() {
+                    // SAFETY: main checks AVX2 before it calls this.
+                    sum += unsafe { particle1(d, i, l, &mut ln, &mut s1) };
+                }
+                (t0.elapsed().as_secs_f64(), sum)
+            }
+
             #[cfg_attr(target_arch = "x86_64", target_feature(enable = "avx2,avx"))]
             unsafe fn particle<const G: bool, const R: bool>(
                 d: &Data,
@@ -471,6 +608,14 @@ fn main() {
         let (g32, _) = m32::run::<true, false>(&d32, &lists);
         let (gr64, _) = m64::run::<true, true>(&d64, &lists);
         let (gf64, _) = m64::run::<true, false>(&d64, &folded);
+        let (p1_64, k64) = m64::run1(&d64, &lists);
+        let (p1_32, k32) = m32::run1(&d32, &lists);
+        println!(
+            "pass 1 model: f64 {:5.2}, f32 {:5.2} ns/pair (x{:.2}; checksums {k64:.4e} {k32:.4e})",
+            ns(p1_64),
+            ns(p1_32),
+            p1_64 / p1_32
+        );
         println!(
             "pass 2 model: f64 {:5.2}, f32 {:5.2} (x{:.2}), f64 from rows {:5.2} ns/pair; \
              gather alone: f64 {:5.2}, f32 {:5.2}, rows {:5.2}, in the caches {:5.2} \
