@@ -387,6 +387,25 @@ pub fn stage_row(m: &Measurement, base: &Measurement) -> String {
     )
 }
 
+/// The slowest worker's clock probe before a run, GHz (None where it did not run).
+fn slowest_clock(m: &Measurement) -> Option<f64> {
+    m.clock_ghz
+        .iter()
+        .copied()
+        .filter(|c| c.is_finite() && *c > 0.0)
+        .reduce(f64::min)
+}
+
+/// The parallel efficiency of `m` over `base` (the same case on one thread), in percent, as
+/// if m's slowest worker had run at the clock base's did: on a shared host the two runs
+/// often get different clocks, and a run at 2.99 GHz against one at 3.22 GHz reads 7% low
+/// for that alone. None where either run has no clock probe.
+pub fn efficiency_at_equal_clocks(m: &Measurement, base: &Measurement) -> Option<f64> {
+    let (cm, cb) = (slowest_clock(m)?, slowest_clock(base)?);
+    let x = m.particle_steps_per_second() / base.particle_steps_per_second();
+    Some(100.0 * x / m.threads as f64 * base.threads as f64 * cb / cm)
+}
+
 /// One line of the table: the figures of `m`, the stage shares in percent, and the
 /// speed-up over `base` (the same case on one thread) where given.
 pub fn row(m: &Measurement, base: Option<&Measurement>) -> String {
@@ -410,10 +429,12 @@ pub fn row(m: &Measurement, base: Option<&Measurement>) -> String {
     }
     if let Some(b) = base {
         let x = m.particle_steps_per_second() / b.particle_steps_per_second();
-        s += &format!(
-            " x{x:.2} ({:.0}% efficiency)",
-            100.0 * x / m.threads as f64 * b.threads as f64
-        );
+        let efficiency = 100.0 * x / m.threads as f64 * b.threads as f64;
+        s += &format!(" x{x:.2} ({efficiency:.0}% efficiency");
+        if let Some(e) = efficiency_at_equal_clocks(m, b) {
+            s += &format!("; {e:.0}% at the 1-thread run's clock");
+        }
+        s += ")";
     }
     let walls = &m.repeat_wall_seconds;
     if walls.len() > 1 {
@@ -527,7 +548,8 @@ pub fn machine_line(available_threads: usize) -> String {
 
 /// The JSON document `--json` writes: each run on more than one thread also gets
 /// `stage_speed_up` (`stage_speed_ups` over the same case's run on one thread, where
-/// there is one).
+/// there is one), `efficiency_percent` and, where both runs probed their clocks,
+/// `efficiency_at_equal_clocks_percent` (`efficiency_at_equal_clocks`).
 pub fn json(runs: &[Measurement], available_threads: usize) -> serde_json::Value {
     let docs: Vec<serde_json::Value> = runs
         .iter()
@@ -543,6 +565,14 @@ pub fn json(runs: &[Measurement], available_threads: usize) -> serde_json::Value
                     .filter_map(|(name, x)| x.map(|x| (name.to_string(), x.into())))
                     .collect();
                 map.insert("stage_speed_up".into(), ups.into());
+                let x = m.particle_steps_per_second() / b.particle_steps_per_second();
+                map.insert(
+                    "efficiency_percent".into(),
+                    (100.0 * x / m.threads as f64).into(),
+                );
+                if let Some(e) = efficiency_at_equal_clocks(m, b) {
+                    map.insert("efficiency_at_equal_clocks_percent".into(), e.into());
+                }
             }
             doc
         })
@@ -563,4 +593,51 @@ pub fn json(runs: &[Measurement], available_threads: usize) -> serde_json::Value
                  got",
         "runs": docs,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(threads: usize, wall: f64, clock: &[f64]) -> Measurement {
+        Measurement {
+            case: "impact-3d",
+            dimension: 3,
+            threads,
+            particles: 1000,
+            steps: 10,
+            whole_run: false,
+            wall_seconds: wall,
+            mean_neighbours: 50.0,
+            peak_rss_bytes: None,
+            peak_rss_reset: false,
+            stage_seconds: StageTimes::default(),
+            repeat_wall_seconds: vec![wall],
+            clock_ghz: clock.to_vec(),
+        }
+    }
+
+    #[test]
+    fn efficiency_is_scaled_by_the_clocks_of_the_two_runs() {
+        // Twice as fast on two threads, at the same clock: 100%.
+        let one = run(1, 10.0, &[3.2]);
+        let same = run(2, 5.0, &[3.2, 3.3]);
+        let e = efficiency_at_equal_clocks(&same, &one).unwrap();
+        assert!((e - 100.0).abs() < 1e-9, "{e}");
+        // 1.74 times as fast with its slowest worker at 2.99 GHz against 3.22: 87% as
+        // measured, 94% at the 1-thread run's clock.
+        let one = run(1, 17.4, &[3.22]);
+        let slow = run(2, 10.0, &[2.99, 3.1]);
+        let e = efficiency_at_equal_clocks(&slow, &one).unwrap();
+        assert!((e - 87.0 * 3.22 / 2.99).abs() < 1e-9, "{e}");
+        let line = row(&slow, Some(&one));
+        assert!(
+            line.contains("x1.74 (87% efficiency; 94% at the 1-thread run's clock)"),
+            "{line}"
+        );
+        // Without a probe (not x86-64): no scaled figure.
+        let bare = run(2, 10.0, &[]);
+        assert_eq!(efficiency_at_equal_clocks(&bare, &one), None);
+        assert!(row(&bare, Some(&one)).contains("x1.74 (87% efficiency)"));
+    }
 }

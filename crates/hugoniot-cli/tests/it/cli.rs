@@ -1518,6 +1518,35 @@ fn bench_on_all_cores_gives_each_stage_its_speed_up() {
     }
     let line = line.expect("a line of the stages' speed-ups");
     assert!(line.contains(" p2 x") && line.contains("nbr x"), "{line}");
+    // The efficiency, as measured and at the 1-thread run's clock (the slowest workers').
+    let pss = |r: &serde_json::Value| r["particle_steps_per_second"].as_f64().unwrap();
+    let threads = many["threads"].as_f64().unwrap();
+    let eff = many["efficiency_percent"]
+        .as_f64()
+        .expect("efficiency_percent");
+    assert!(
+        (eff - 100.0 * pss(many) / pss(one) / threads).abs() < 1e-9,
+        "{eff}: {many}"
+    );
+    let slowest = |r: &serde_json::Value| {
+        r["clock_probe_ghz"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter_map(|c| c.as_f64())
+            .fold(f64::INFINITY, f64::min)
+    };
+    match many.get("efficiency_at_equal_clocks_percent") {
+        Some(e) => {
+            let e = e.as_f64().unwrap();
+            let want = eff * slowest(one) / slowest(many);
+            assert!((e - want).abs() < 1e-9 * want, "{e} against {want}");
+        }
+        None => assert!(
+            !cfg!(target_arch = "x86_64"),
+            "x86-64 probes the clock: {many}"
+        ),
+    }
 }
 
 /// `bench --clock-only --threads 2`: one clock per worker, in GHz, and nothing else run;
