@@ -1542,10 +1542,11 @@ fn bench_on_all_cores_gives_each_stage_its_speed_up() {
             let want = eff * slowest(one) / slowest(many);
             assert!((e - want).abs() < 1e-9 * want, "{e} against {want}");
         }
-        None => assert!(
-            !cfg!(target_arch = "x86_64"),
-            "x86-64 probes the clock: {many}"
-        ),
+        None => {
+            if cfg!(target_arch = "x86_64") {
+                panic!("x86-64 probes the clock: {many}");
+            }
+        }
     }
 }
 
