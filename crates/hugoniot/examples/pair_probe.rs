@@ -96,16 +96,17 @@ macro_rules! model {
                 }
             }
 
-            /// The gather from one array per quantity, one neighbour at a time.
+            /// The gather from one array per quantity, one neighbour at a time: what pass 2
+            /// reads of a neighbour, or with ALL false only what pass 1 reads (x, v, h, rho, m).
             #[inline(always)]
-            fn gather_arrays(d: &Data, i: usize, idx: &[u32], ln: &mut Lanes) {
+            fn gather_arrays<const ALL: bool>(d: &Data, i: usize, idx: &[u32], ln: &mut Lanes) {
                 let (xi, vi, ri) = (d.x[i], d.v[i], d.rec[i]);
-                let n =
-                    d.x.len()
-                        .min(d.v.len())
-                        .min(d.rec.len())
-                        .min(d.s.len())
-                        .min(d.l.len());
+                let n = d.x.len().min(d.v.len()).min(d.rec.len());
+                let n = if ALL {
+                    n.min(d.s.len()).min(d.l.len())
+                } else {
+                    n
+                };
                 assert!(
                     idx.iter().all(|&j| (j as usize) < n),
                     "a neighbour beyond the arrays"
@@ -113,13 +114,11 @@ macro_rules! model {
                 for (q, &j) in idx.iter().enumerate() {
                     let j = j as usize;
                     // SAFETY: j < n, checked above.
-                    let (xj, vj, rj, sj, lj) = unsafe {
+                    let (xj, vj, rj) = unsafe {
                         (
                             d.x.get_unchecked(j),
                             d.v.get_unchecked(j),
                             d.rec.get_unchecked(j),
-                            d.s.get_unchecked(j),
-                            d.l.get_unchecked(j),
                         )
                     };
                     for a in 0..3 {
@@ -127,12 +126,16 @@ macro_rules! model {
                         ln.v[a][q] = vi[a] - vj[a];
                     }
                     ln.h[q] = 0.5 * (ri[0] + rj[0]);
-                    ln.c[q] = 0.5 * (ri[1] + rj[1]);
                     ln.rho[q] = rj[2];
                     ln.m[q] = rj[3];
-                    for c in 0..6 {
-                        ln.s[c][q] = sj[c];
-                        ln.l[c][q] = lj[c];
+                    if ALL {
+                        // SAFETY: as above.
+                        let (sj, lj) = unsafe { (d.s.get_unchecked(j), d.l.get_unchecked(j)) };
+                        ln.c[q] = 0.5 * (ri[1] + rj[1]);
+                        for c in 0..6 {
+                            ln.s[c][q] = sj[c];
+                            ln.l[c][q] = lj[c];
+                        }
                     }
                 }
             }
@@ -215,10 +218,10 @@ macro_rules! model {
                     // SAFETY: AVX2 (the caller's target feature); the rows exist (f64).
                     unsafe { gather_rows(d, i, idx, ln) }
                 } else {
-                    gather_arrays(d, i, idx, ln)
+                    gather_arrays::<true>(d, i, idx, ln)
                 }
                 #[cfg(not(target_arch = "x86_64"))]
-                gather_arrays(d, i, idx, ln);
+                gather_arrays::<true>(d, i, idx, ln);
                 if GATHER_ONLY {
                     for q in 0..len {
                         let mut t = ln.h[q] + ln.c[q] + ln.rho[q] + ln.m[q];
@@ -336,30 +339,7 @@ macro_rules! model {
             #[inline(always)]
             fn pass1_chunk(d: &Data, i: usize, idx: &[u32], ln: &mut Lanes, s1: &mut Sums1) {
                 let len = idx.len();
-                let (xi, vi, ri) = (d.x[i], d.v[i], d.rec[i]);
-                let n = d.x.len().min(d.v.len()).min(d.rec.len());
-                assert!(
-                    idx.iter().all(|&j| (j as usize) < n),
-                    "a neighbour beyond the arrays"
-                );
-                for (q, &j) in idx.iter().enumerate() {
-                    let j = j as usize;
-                    // SAFETY: j < n, checked above.
-                    let (xj, vj, rj) = unsafe {
-                        (
-                            d.x.get_unchecked(j),
-                            d.v.get_unchecked(j),
-                            d.rec.get_unchecked(j),
-                        )
-                    };
-                    for a in 0..3 {
-                        ln.x[a][q] = (xi[a] - xj[a]) as T;
-                        ln.v[a][q] = vi[a] - vj[a];
-                    }
-                    ln.h[q] = 0.5 * (ri[0] + rj[0]);
-                    ln.rho[q] = rj[2];
-                    ln.m[q] = rj[3];
-                }
+                gather_arrays::<false>(d, i, idx, ln);
                 for q in 0..len {
                     let r2 =
                         ln.x[0][q] * ln.x[0][q] + ln.x[1][q] * ln.x[1][q] + ln.x[2][q] * ln.x[2][q];
