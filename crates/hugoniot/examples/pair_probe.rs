@@ -3,18 +3,22 @@
 //!
 //!     cargo run --release -p hugoniot --example pair_probe -- examples/bench_impact_3d.toml
 //!
-//! It runs three steps of a 3D scenario and then, on one thread, times per pair:
-//! 1. the real pass 1 and pass 2 (`kinematics`, `momentum_energy`);
+//! It runs three steps of a 3D scenario and then, on one thread:
+//! 1. times the real pass 1 and pass 2 (`kinematics`, `momentum_energy`), per pair;
 //! 2. a plain model of pass 2 (strength, gradient correction, cubic spline, Monaghan
 //!    viscosity; one chunk of lanes at a time, as the real pass) in f64 and in f32: what
 //!    single precision would give;
 //! 3. a plain model of pass 1 (the kernel, the velocity-gradient and correction sums) in
 //!    f64 and in f32;
-//! 4. pass 2's model's gather alone: from one array per quantity, from one 192-byte row per particle, and
-//!    with every neighbour index folded into the first 256 particles (all the data in the
-//!    caches): whether the gather waits on memory or on its own instructions.
+//! 4. pass 2's model's gather alone: from one array per quantity, from one 192-byte row per
+//!    particle, and with every neighbour index folded into the first 256 particles (all the
+//!    data in the caches): whether the gather waits on memory or on its own instructions;
+//! 5. how far the f32 model's sums fall from the f64 model's (root-mean-square over the
+//!    particles: after three steps, where only the contact zone carries stress, so a
+//!    first look, not a measure of a long run's error).
 //!
-//! The model's numbers are its own (a fixed L, alpha = beta = 1); only the times matter.
+//! The model's numbers are its own (a fixed L, alpha = beta = 1): its times matter, and
+//! the f32 model against the f64 one.
 
 use hugoniot::simulation::Simulation;
 use std::time::Instant;
@@ -455,6 +459,22 @@ macro_rules! model {
                 (ln.sacc[0].iter().sum::<T>() + ln.sde.iter().sum::<T>()) as f64
             }
 
+            /// Every particle's acceleration and energy rate (the model's), untimed.
+            pub fn sums(d: &Data, lists: &[Vec<u32>]) -> Vec<[f64; 4]> {
+                let mut ln = Lanes::new();
+                lists
+                    .iter()
+                    .enumerate()
+                    .map(|(i, l)| {
+                        // SAFETY: main checks AVX2 before it calls this.
+                        unsafe { particle::<false, false>(d, i, l, &mut ln) };
+                        let a: [T; 3] = std::array::from_fn(|k| ln.sacc[k].iter().sum::<T>());
+                        let e: T = ln.sde.iter().sum();
+                        [a[0] as f64, a[1] as f64, a[2] as f64, e as f64]
+                    })
+                    .collect()
+            }
+
             /// Every particle's sums; the seconds it took and a checksum.
             pub fn run<const G: bool, const R: bool>(d: &Data, lists: &[Vec<u32>]) -> (f64, f64) {
                 let mut ln = Lanes::new();
@@ -580,6 +600,28 @@ fn main() {
         .iter()
         .map(|l| l.iter().map(|&j| j % 256).collect())
         .collect();
+    // What single precision does to the results: the f32 model's sums against the f64
+    // model's, as root-mean-square differences over the root-mean-square values.
+    {
+        let (s64, s32) = (m64::sums(&d64, &lists), m32::sums(&d32, &lists));
+        let rms =
+            |f: &dyn Fn(usize) -> f64| ((0..n).map(|i| f(i) * f(i)).sum::<f64>() / n as f64).sqrt();
+        let acc = |s: &[[f64; 4]], i: usize| (0..3).map(|k| s[i][k] * s[i][k]).sum::<f64>().sqrt();
+        let dacc = |i: usize| {
+            (0..3)
+                .map(|k| (s64[i][k] - s32[i][k]).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        };
+        let (a, da) = (rms(&|i| acc(&s64, i)), rms(&dacc));
+        let (e, de) = (rms(&|i| s64[i][3]), rms(&|i| s64[i][3] - s32[i][3]));
+        println!(
+            "single precision: the acceleration off by {:.1e} of its rms ({a:.3e} m/s^2), \
+             the energy rate by {:.1e} of its rms ({e:.3e} W/kg)",
+            da / a,
+            de / e
+        );
+    }
     for _ in 0..3 {
         let (a64, c64) = m64::run::<false, false>(&d64, &lists);
         let (a32, c32) = m32::run::<false, false>(&d32, &lists);
