@@ -150,6 +150,12 @@ macro_rules! model {
             #[inline(always)]
             unsafe fn gather_rows(d: &Data, i: usize, idx: &[u32], ln: &mut Lanes) {
                 use std::arch::x86_64::*;
+                // The stores below write four f64 into the lanes: the f64 model only.
+                assert_eq!(
+                    std::mem::size_of::<T>(),
+                    8,
+                    "the rows' gather is the f64 model's"
+                );
                 let me = &d.rows[i].0;
                 let len = idx.len();
                 let whole = len / 4 * 4;
@@ -219,7 +225,7 @@ macro_rules! model {
                 let len = idx.len();
                 #[cfg(target_arch = "x86_64")]
                 if ROWS {
-                    // SAFETY: AVX2 (the caller's target feature); the rows exist (f64).
+                    // SAFETY: AVX2 (the caller's target feature); gather_rows checks T is f64.
                     unsafe { gather_rows(d, i, idx, ln) }
                 } else {
                     gather_arrays::<true>(d, i, idx, ln)
