@@ -60,6 +60,8 @@ pub struct Measurement {
     /// `clock_probe` on every worker thread at once, just before the run, GHz (empty where
     /// the probe does not run: not x86-64).
     pub clock_ghz: Vec<f64>,
+    /// The case ran with `[sph] precision = "mixed"` (`--precision mixed`).
+    pub mixed: bool,
 }
 
 impl Measurement {
@@ -88,6 +90,7 @@ impl Measurement {
             "particles": self.particles,
             "steps": self.steps,
             "whole_run": self.whole_run,
+            "precision": if self.mixed { "mixed" } else { "double" },
             "warmup_steps": if self.whole_run { 0 } else { WARMUP_STEPS },
             "wall_seconds": self.wall_seconds,
             "particle_steps_per_second": self.particle_steps_per_second(),
@@ -274,10 +277,25 @@ fn temp_dir(case: &str, threads: usize) -> PathBuf {
 }
 
 /// Run `case` on `threads` threads; `steps` overrides the case's length (then every case,
-/// plate-1d included, runs that many steps of `Simulation` directly).
-pub fn measure(case: &str, threads: usize, steps: Option<u64>) -> Result<Measurement, BenchError> {
+/// plate-1d included, runs that many steps of `Simulation` directly); `mixed` runs it with
+/// `[sph] precision = "mixed"`.
+pub fn measure(
+    case: &str,
+    threads: usize,
+    steps: Option<u64>,
+    mixed: bool,
+) -> Result<Measurement, BenchError> {
     let case = check_case(case)?;
-    let (loaded, fixed) = scenario(case)?;
+    let (mut loaded, fixed) = scenario(case)?;
+    if mixed {
+        let sph = &mut loaded.scenario.sph;
+        if let Some((key, why)) = hugoniot::physics::mixed::unsupported(sph) {
+            return Err(BenchError::Input(format!(
+                "bench case `{case}` cannot run with --precision mixed: its `sph.{key}`: {why}"
+            )));
+        }
+        sph.precision = hugoniot::scenario::Precision::Mixed;
+    }
     let fixed = steps.or(fixed);
     let dim = loaded.scenario.dimension;
     let pool = rayon::ThreadPoolBuilder::new()
@@ -321,6 +339,7 @@ pub fn measure(case: &str, threads: usize, steps: Option<u64>) -> Result<Measure
         stage_seconds: raw.stages,
         repeat_wall_seconds: vec![raw.wall],
         clock_ghz,
+        mixed,
     })
 }
 
@@ -614,6 +633,7 @@ mod tests {
             stage_seconds: StageTimes::default(),
             repeat_wall_seconds: vec![wall],
             clock_ghz: clock.to_vec(),
+            mixed: false,
         }
     }
 

@@ -93,6 +93,10 @@ enum Command {
         /// Run this many steps of every case instead of its own length (for tests).
         #[arg(long, hide = true)]
         steps: Option<u64>,
+        /// The pair passes' arithmetic: `double` (the cases as shipped) or `mixed` (the
+        /// cases with `[sph] precision = "mixed"`: the pair arithmetic in single precision).
+        #[arg(long, default_value = "double", value_parser = ["double", "mixed"])]
+        precision: String,
         /// Only probe the clock of every core at once (a chain of dependent additions, one
         /// a cycle), print it in GHz and exit: to tell, beside another code's run, which
         /// clock the machine gave it (bench/peers/run.sh does this before every timed run).
@@ -170,12 +174,21 @@ pub fn run(args: Vec<OsString>) -> i32 {
             json,
             repeat,
             steps,
+            precision,
             clock_only,
         } => {
+            let mixed = precision == "mixed";
             if clock_only {
                 cmd_clock(threads)
             } else {
-                cmd_bench(threads, case.as_deref(), json.as_deref(), repeat, steps)
+                cmd_bench(
+                    threads,
+                    case.as_deref(),
+                    json.as_deref(),
+                    repeat,
+                    steps,
+                    mixed,
+                )
             }
         }
         Command::Materials => {
@@ -298,6 +311,7 @@ fn cmd_bench(
     json: Option<&std::path::Path>,
     repeat: usize,
     steps: Option<u64>,
+    mixed: bool,
 ) -> i32 {
     let cases: Vec<&str> = match case {
         Some(c) => match bench::check_case(c) {
@@ -331,6 +345,9 @@ fn cmd_bench(
         None => vec![1],
     };
     print!("{}", bench::machine_line(all));
+    if mixed {
+        println!("precision: mixed (every case with [sph] precision = \"mixed\": the pair arithmetic in f32)");
+    }
     print!("{}", bench::header());
     let mut runs = Vec::new();
     for c in cases {
@@ -347,7 +364,7 @@ fn cmd_bench(
                         String::new()
                     }
                 );
-                match bench::measure(c, t, steps) {
+                match bench::measure(c, t, steps, mixed) {
                     Ok(m) => every[k].push(m),
                     Err(e) => {
                         eprintln!("error: bench {c}: {e}");

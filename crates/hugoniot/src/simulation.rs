@@ -125,6 +125,7 @@ impl<const D: usize> Simulation<D> {
             artificial_stress: sc.sph.artificial_stress.map(|a| (a.epsilon, a.n)),
             h_factor: sc.sph.h_factor,
             density_diffusion: sc.sph.density_diffusion,
+            mixed: sc.sph.precision == crate::scenario::Precision::Mixed,
         };
         let rates = Rates::new(n, &params);
         let mut sim = Simulation {
@@ -414,7 +415,12 @@ impl<const D: usize> Simulation<D> {
     /// Pass 1, what reads its results before pass 2 (the correction's mirror images,
     /// summation density), the EOS, the artificial stress and pass 2.
     fn separate_passes(&mut self, n: usize, clock: &mut Lap) {
-        kinematics(
+        let pass1 = if self.params.mixed {
+            crate::physics::mixed::kinematics
+        } else {
+            kinematics
+        };
+        pass1(
             &self.particles,
             &self.neighbors,
             &self.params,
@@ -454,7 +460,12 @@ impl<const D: usize> Simulation<D> {
                 self.symmetry.mirror_matrices(&mut self.rates.art_stress, n);
             }
         }
-        momentum_energy(
+        let pass2 = if self.params.mixed {
+            crate::physics::mixed::momentum_energy
+        } else {
+            momentum_energy
+        };
+        pass2(
             &self.particles,
             &self.neighbors,
             &self.params,

@@ -147,6 +147,53 @@ pub(super) unsafe fn differences<const D: usize>(
     whole
 }
 
+/// `differences` for the single-precision passes (`physics::mixed`): the same f64
+/// subtractions, each rounded to f32 into `out` = (dx, dv). The same conditions and
+/// return value as `differences`.
+///
+/// # Safety
+/// As `differences`.
+#[inline]
+#[target_feature(enable = "avx2,avx")]
+pub(super) unsafe fn differences_f32<const D: usize>(
+    idx: &[u32],
+    largest: usize,
+    ox: &[f64; D],
+    ov: &[f64; D],
+    x: &[[f64; D]],
+    v: &[[f64; D]],
+    out: (
+        &mut [[f32; super::momentum_energy::CHUNK]; D],
+        &mut [[f32; super::momentum_energy::CHUNK]; D],
+    ),
+) -> usize {
+    let (dx, dv) = out;
+    let idx = &idx[..idx.len().min(super::momentum_energy::CHUNK)];
+    let whole = idx.len() / 4 * 4;
+    if D == 3 {
+        if whole == 0 || largest + 1 >= x.len().min(v.len()) {
+            return 0;
+        }
+    } else if D != 2 {
+        return 0;
+    }
+    let (xp, vp) = (x.as_ptr() as *const f64, v.as_ptr() as *const f64);
+    let oxv: [__m256d; D] = std::array::from_fn(|a| _mm256_set1_pd(ox[a]));
+    let ovv: [__m256d; D] = std::array::from_fn(|a| _mm256_set1_pd(ov[a]));
+    for q in (0..whole).step_by(4) {
+        let j: [usize; 4] = std::array::from_fn(|k| *idx.get_unchecked(q + k) as usize * D);
+        let xl = component_lanes::<D>(xp, &j);
+        let vl = component_lanes::<D>(vp, &j);
+        for a in 0..D {
+            let sx = _mm256_cvtpd_ps(_mm256_sub_pd(oxv[a], xl[a]));
+            let sv = _mm256_cvtpd_ps(_mm256_sub_pd(ovv[a], vl[a]));
+            _mm_storeu_ps(dx[a].as_mut_ptr().add(q), sx);
+            _mm_storeu_ps(dv[a].as_mut_ptr().add(q), sv);
+        }
+    }
+    whole
+}
+
 /// Component a (a < D) of the four D-vectors at `base + j[k]` in lane k of vector a (D = 2:
 /// the third vector is 0).
 ///

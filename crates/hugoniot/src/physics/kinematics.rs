@@ -168,35 +168,7 @@ pub fn kinematics<const D: usize>(
                 }
             }
         }
-        let mut l = identity::<D>();
-        if gc {
-            if let Some(inv) = invert(&m) {
-                for a in 0..D {
-                    for b in 0..D {
-                        l[a][b] = inv[b][a];
-                    }
-                }
-            }
-        }
-        let mut grad_v = [[0.0; D]; D];
-        for a in 0..D {
-            for b in 0..D {
-                grad_v[a][b] = if gc {
-                    let mut s = 0.0;
-                    for c in 0..D {
-                        s += a_sum[a][c] * l[b][c];
-                    }
-                    -s
-                } else {
-                    -a_sum[a][b]
-                };
-            }
-        }
-        let mut div = 0.0;
-        for a in 0..D {
-            div += grad_v[a][a];
-        }
-        let mut drho = -p.rho[i] * div;
+        let (l, grad_v, mut drho) = finish(&a_sum, gc.then_some(&m), p.rho[i]);
         if dd {
             let lap: f64 = ln.sd.iter().sum();
             drho += 2.0 * prm.density_diffusion * hi * p.sound_speed[i] * lap;
@@ -238,6 +210,43 @@ pub fn kinematics<const D: usize>(
             },
         );
     rates.neighbour_scalars = buffer;
+}
+
+/// Pass 1's results of particle i from its sums A = sum V_j v_ij (x) G and, with the
+/// correction, M = -sum V_j x_ij (x) G: L_i = M^-T (I where M is singular, or without M),
+/// grad v = -A L^T and d rho/dt = -rho_i tr(grad v).
+pub(super) fn finish<const D: usize>(
+    a_sum: &Matrix<D>,
+    m: Option<&Matrix<D>>,
+    rho: f64,
+) -> (Matrix<D>, Matrix<D>, f64) {
+    let mut l = identity::<D>();
+    if let Some(inv) = m.and_then(invert) {
+        for a in 0..D {
+            for b in 0..D {
+                l[a][b] = inv[b][a];
+            }
+        }
+    }
+    let mut grad_v = [[0.0; D]; D];
+    for a in 0..D {
+        for b in 0..D {
+            grad_v[a][b] = if m.is_some() {
+                let mut s = 0.0;
+                for c in 0..D {
+                    s += a_sum[a][c] * l[b][c];
+                }
+                -s
+            } else {
+                -a_sum[a][b]
+            };
+        }
+    }
+    let mut div = 0.0;
+    for a in 0..D {
+        div += grad_v[a][a];
+    }
+    (l, grad_v, -rho * div)
 }
 
 /// x_ij = x_i - x_j and v_ij = v_i - v_j of the neighbours `idx` (at most CHUNK) into

@@ -17,6 +17,7 @@ pub mod isa;
 pub mod kinematics;
 #[cfg(target_arch = "x86_64")]
 mod kinematics_avx512;
+pub mod mixed;
 pub mod momentum_energy;
 #[cfg(target_arch = "x86_64")]
 mod momentum_energy_avx512;
@@ -43,6 +44,8 @@ pub struct SphParams {
     pub h_factor: f64,
     /// delta of the density diffusion (delta-SPH; 0 = off).
     pub density_diffusion: f64,
+    /// The pair passes in single precision (`mixed`, `[sph] precision = "mixed"`).
+    pub mixed: bool,
 }
 
 /// Rates and per-step scratch, one entry per owned particle.

@@ -50,9 +50,10 @@ pub fn momentum_energy<const D: usize>(
 /// Whether pass 2 reads nothing that pass 1 writes, so that the two can share one loop over
 /// the neighbours (`fused_passes`): not with the gradient correction (pass 2 reads L_j),
 /// summation density (the EOS reads pass 1's density), density diffusion or the artificial
-/// stress (not in the shared loop).
+/// stress (not in the shared loop); nor in single precision (`mixed`: two passes of its own).
 pub fn can_fuse(prm: &SphParams) -> bool {
-    !prm.gradient_correction
+    !prm.mixed
+        && !prm.gradient_correction
         && !prm.summation_density
         && prm.density_diffusion == 0.0
         && prm.artificial_stress.is_none()

@@ -72,6 +72,11 @@ pub fn to_toml(s: &Scenario) -> String {
     line(w, "gradient_correction", &p.gradient_correction.to_string());
     line(w, "neighbour_skin", &num(p.neighbour_skin));
     line(w, "density_diffusion", &num(p.density_diffusion));
+    let precision = match p.precision {
+        Precision::Double => "\"double\"",
+        Precision::Mixed => "\"mixed\"",
+    };
+    line(w, "precision", precision);
 
     for m in &s.materials {
         let _ = writeln!(w, "\n[materials.{}]", key(&m.name));

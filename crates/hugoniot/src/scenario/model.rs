@@ -54,6 +54,15 @@ impl KernelKind {
     }
 }
 
+/// The arithmetic of the pair passes (`[sph] precision`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Precision {
+    /// Everything in f64 (the default).
+    Double,
+    /// The pair arithmetic of both passes in f32, the rest in f64 (`physics::mixed`).
+    Mixed,
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DensityMethod {
     Continuity,
@@ -113,6 +122,8 @@ pub struct SphConfig {
     pub neighbour_skin: f64,
     /// delta of the density diffusion (Molteni & Colagrossi 2009), default 0 = off.
     pub density_diffusion: f64,
+    /// The pair passes' arithmetic (default double).
+    pub precision: Precision,
 }
 
 #[derive(Debug, Clone, PartialEq)]

@@ -816,7 +816,8 @@ fn read_time(ctx: &mut Ctx, t: &Tab) -> R<TimeConfig> {
 /// `gradient_correction` (default false), `neighbour_skin` (the Verlet skin of the neighbour
 /// search, a fraction of the support in [0, 1], default 0.1; 0 searches every step),
 /// `density_diffusion` (delta of the delta-SPH density diffusion in [0, 1], default 0 = off;
-/// only with `density = "continuity"`).
+/// only with `density = "continuity"`), `precision` ("double" default | "mixed": the pair
+/// passes in single precision, see `physics::mixed`, which refuses the options it lacks).
 fn read_sph(ctx: &mut Ctx, t: &Tab) -> R<SphConfig> {
     t.allow(
         ctx,
@@ -832,6 +833,7 @@ fn read_sph(ctx: &mut Ctx, t: &Tab) -> R<SphConfig> {
             "gradient_correction",
             "neighbour_skin",
             "density_diffusion",
+            "precision",
         ],
     )?;
     let kernel = match t.choice(
@@ -967,7 +969,11 @@ fn read_sph(ctx: &mut Ctx, t: &Tab) -> R<SphConfig> {
         density_diffusion == 0.0 || density == DensityMethod::Continuity,
         "diffuses the density rate of `density = \"continuity\"`; with `density = \"summation\"` leave it out".to_string(),
     )?;
-    Ok(SphConfig {
+    let precision = match t.choice(ctx, "precision", &["double", "mixed"])? {
+        Some("mixed") => Precision::Mixed,
+        _ => Precision::Double,
+    };
+    let sph = SphConfig {
         kernel,
         h_factor,
         variable_h,
@@ -979,7 +985,19 @@ fn read_sph(ctx: &mut Ctx, t: &Tab) -> R<SphConfig> {
         gradient_correction,
         neighbour_skin,
         density_diffusion,
-    })
+        precision,
+    };
+    if precision == Precision::Mixed {
+        if let Some((key, why)) = crate::physics::mixed::unsupported(&sph) {
+            t.check(
+                ctx,
+                "precision",
+                false,
+                format!("\"mixed\" cannot run with `{key}` as set: {why}; set `precision = \"double\"` or change `{key}`"),
+            )?;
+        }
+    }
+    Ok(sph)
 }
 
 fn nonzero(ctx: &Ctx, t: &Tab, k: &str, v: &[f64]) -> R<()> {

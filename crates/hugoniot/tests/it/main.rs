@@ -8,6 +8,7 @@ mod common;
 mod allocation;
 mod fused_passes;
 mod impedance_mismatch;
+mod mixed_precision;
 mod plate_impact_1d;
 mod plate_impact_multid;
 mod resume;

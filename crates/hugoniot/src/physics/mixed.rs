@@ -1,0 +1,976 @@
+//! Both pair passes in single precision: `[sph] precision = "mixed"`.
+//!
+//! Every pair's arithmetic (distance, reciprocals, kernel gradient, correction, stress,
+//! viscosity) runs in f32, eight pairs to an AVX2 register where the f64 passes fit four;
+//! everything else stays in f64: the particle state, the integration, the constitutive
+//! update, the differences x_i - x_j and v_i - v_j (formed in f64, then rounded, so that
+//! a pair's offset keeps its precision wherever the bodies sit), and the last additions of
+//! a particle's sums (pair q of its list goes into the f32 partial sum q mod W, which
+//! holds a sixteenth of its pairs, and the W partial sums are added in f64).
+//!
+//! What a neighbour contributes to a pass sits in one 64-byte row of 16 f32 (`Row`): the
+//! stress sigma_j (or p_j without strength), L_j / 2, h_j, c_j, rho_j and m_j, packed
+//! before each pass into the passes' shared scratch buffer (`Rates::neighbour_scalars`,
+//! which the f64 passes use for their records). On AVX2 eight neighbours' rows are read as
+//! whole vectors and transposed into lanes (`transpose_rows`): a sixth of the loads and
+//! stores of a gather value by value, which is what bounds the f64 passes (see the README,
+//! Performance, session 31).
+//!
+//! The pair force is still exactly antisymmetric: x_ij, v_ij and every pair factor
+//! ((h_i + h_j)/2, rho_i rho_j, sigma_i + sigma_j, L_i/2 + L_j/2) round the same way for
+//! (i, j) and (j, i), so momentum is conserved to the round-off of the f32 partial sums.
+//! The results differ from the f64 passes' by that round-off (a few 1e-7 of a pair force);
+//! the bits do not depend on the thread count or the instruction set (IEEE f32 arithmetic
+//! element by element, no fused multiply-add, fixed-order sums).
+//!
+//! Left to the f64 passes (the scenario parser refuses them with `precision = "mixed"`):
+//! kernels other than the cubic spline, summation density, XSPH, the artificial stress,
+//! density diffusion and the viscosity switch.
+
+use super::isa::lane_dispatch;
+use super::momentum_energy::{comp, stress_block, CHUNK};
+use super::scratch::Pooled;
+use super::{Rates, SphParams};
+use crate::neighbors::NeighborList;
+use crate::particles::Particles;
+use rayon::prelude::*;
+
+type T = f32;
+
+/// A neighbour's row: sigma_j as [xx, yy, zz, xy, yz, zx] (p_j in entry 0 without
+/// strength), L_j / 2 in the same layout, then h_j, c_j, rho_j and m_j.
+type Row = [T; 16];
+const SIG: usize = 0;
+const COR: usize = 6;
+const H: usize = 12;
+const C: usize = 13;
+const RHO: usize = 14;
+const M: usize = 15;
+
+/// The lanes of the fixed-order partial sums: pair q of a chunk goes into sum q mod W.
+/// 16 f32 fill one AVX-512 register, two AVX2 ones.
+const W: usize = 16;
+
+/// One value's lanes of a chunk of neighbours.
+type Lane = [T; CHUNK];
+
+/// Why `precision = "mixed"` cannot run with these settings: the `[sph]` key that asks for
+/// what the single-precision passes do not have, and what to do, or None.
+pub fn unsupported(sph: &crate::scenario::SphConfig) -> Option<(&'static str, &'static str)> {
+    use crate::scenario::KernelKind;
+    use crate::scenario::{DensityMethod, ViscositySwitch};
+    if sph.kernel != KernelKind::CubicSpline {
+        Some((
+            "kernel",
+            "the single-precision passes have the cubic spline only",
+        ))
+    } else if sph.density != DensityMethod::Continuity {
+        Some((
+            "density",
+            "the single-precision passes integrate the continuity equation only",
+        ))
+    } else if sph.xsph != 0.0 {
+        Some(("xsph", "the single-precision passes have no XSPH"))
+    } else if sph.artificial_stress.is_some() {
+        Some((
+            "artificial_stress",
+            "the single-precision passes have no artificial stress",
+        ))
+    } else if sph.density_diffusion != 0.0 {
+        Some((
+            "density_diffusion",
+            "the single-precision passes have no density diffusion",
+        ))
+    } else if sph.viscosity.switch != ViscositySwitch::None {
+        Some((
+            "viscosity.switch",
+            "the single-precision passes have a constant alpha only",
+        ))
+    } else {
+        None
+    }
+}
+
+/// The rows of the first `n` particles in `buf`, 64-byte aligned (a row is one cache line).
+fn rows_of(buf: &mut Vec<f64>, n: usize) -> &mut [Row] {
+    const F64S: usize = std::mem::size_of::<Row>() / 8;
+    buf.resize(F64S * (n + 1), 0.0);
+    let skip = buf.as_ptr().align_offset(64).min(F64S);
+    bytemuck::cast_slice_mut(&mut buf[skip..skip + F64S * n])
+}
+
+/// h, c, rho and m of every particle into its row (what pass 1 reads).
+fn pack_scalars<const D: usize>(p: &Particles<D>, rows: &mut [Row]) {
+    let n = rows.len();
+    let (h, c, rho, m) = (&p.h[..n], &p.sound_speed[..n], &p.rho[..n], &p.mass[..n]);
+    rows.par_iter_mut()
+        .with_min_len(4096)
+        .enumerate()
+        .for_each(|(j, r)| {
+            r[H] = h[j] as T;
+            r[C] = c[j] as T;
+            r[RHO] = rho[j] as T;
+            r[M] = m[j] as T;
+        });
+}
+
+/// Every entry of every row (what pass 2 reads): the stress with STR (else p_j), L_j / 2
+/// with GC (else left as it is: not read).
+fn pack_rows<const D: usize, const GC: bool, const STR: bool>(
+    p: &Particles<D>,
+    half_correction: &[crate::math::Sym],
+    rows: &mut [Row],
+) {
+    pack_scalars(p, rows);
+    let n = rows.len();
+    let pr = &p.pressure[..n];
+    let s = if STR { &p.stress_dev[..n] } else { &[] };
+    let l = if GC { &half_correction[..n] } else { &[] };
+    rows.par_iter_mut()
+        .with_min_len(4096)
+        .enumerate()
+        .for_each(|(j, r)| {
+            if STR {
+                for c in 0..6 {
+                    r[SIG + c] = (if c < 3 { s[j][c] - pr[j] } else { s[j][c] }) as T;
+                }
+            } else {
+                r[SIG] = pr[j] as T;
+            }
+            if GC {
+                for c in 0..6 {
+                    r[COR + c] = l[j][c] as T;
+                }
+            }
+        });
+}
+
+/// Eight neighbours' rows at a time turned into lanes: `out[c][q]` = entry c of the row of
+/// neighbour `idx[q]`, for the row halves from `FIRST` (0: both halves, entries 0..16; 1:
+/// entries 8..16 only), for the first `8 * (idx.len() / 8)` neighbours. Returns how many
+/// it did (the caller does the rest).
+///
+/// # Safety
+/// The CPU has AVX2; every index of `idx` is below `rows.len()`; `rows` is 32-byte aligned.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,avx")]
+unsafe fn transpose_rows<const FIRST: usize>(
+    idx: &[u32],
+    rows: &[Row],
+    out: &mut [Lane; 16],
+) -> usize {
+    use std::arch::x86_64::*;
+    let whole = idx.len().min(CHUNK) / 8 * 8;
+    let base = rows.as_ptr() as *const T;
+    for q in (0..whole).step_by(8) {
+        for half in FIRST..2 {
+            let r: [__m256; 8] = std::array::from_fn(|k| {
+                let j = *idx.get_unchecked(q + k) as usize;
+                _mm256_load_ps(base.add(16 * j + 8 * half))
+            });
+            // The 8 x 8 transpose: pairs, then quads, then the two 128-bit halves.
+            let t: [__m256; 8] = std::array::from_fn(|k| {
+                let (a, b) = (r[2 * (k / 2)], r[2 * (k / 2) + 1]);
+                if k % 2 == 0 {
+                    _mm256_unpacklo_ps(a, b)
+                } else {
+                    _mm256_unpackhi_ps(a, b)
+                }
+            });
+            let u = [
+                _mm256_shuffle_ps::<0x44>(t[0], t[2]),
+                _mm256_shuffle_ps::<0xEE>(t[0], t[2]),
+                _mm256_shuffle_ps::<0x44>(t[1], t[3]),
+                _mm256_shuffle_ps::<0xEE>(t[1], t[3]),
+                _mm256_shuffle_ps::<0x44>(t[4], t[6]),
+                _mm256_shuffle_ps::<0xEE>(t[4], t[6]),
+                _mm256_shuffle_ps::<0x44>(t[5], t[7]),
+                _mm256_shuffle_ps::<0xEE>(t[5], t[7]),
+            ];
+            for c in 0..4 {
+                let lo = _mm256_permute2f128_ps::<0x20>(u[c], u[c + 4]);
+                let hi = _mm256_permute2f128_ps::<0x31>(u[c], u[c + 4]);
+                _mm256_storeu_ps(out[8 * half + c].as_mut_ptr().add(q), lo);
+                _mm256_storeu_ps(out[8 * half + c + 4].as_mut_ptr().add(q), hi);
+            }
+        }
+    }
+    whole
+}
+
+/// The rows of the neighbours `idx` (at most CHUNK) into lanes `out[c]`, c from 8 FIRST:
+/// whole groups of eight by transposes where AVX2 is at hand, the rest one by one.
+///
+/// # Safety
+/// Every index of `idx` is below `rows.len()`; `rows` is 32-byte aligned.
+#[inline(always)]
+unsafe fn gather_rows<const FIRST: usize>(idx: &[u32], rows: &[Row], out: &mut [Lane; 16]) {
+    let len = idx.len().min(CHUNK);
+    #[cfg(target_arch = "x86_64")]
+    let done = if super::isa::isa() != super::isa::Isa::Baseline {
+        // SAFETY: AVX2 (the instruction set in use has it); the caller's bounds.
+        transpose_rows::<FIRST>(idx, rows, out)
+    } else {
+        0
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let done = 0;
+    for q in done..len {
+        let row = rows.get_unchecked(*idx.get_unchecked(q) as usize);
+        for c in 8 * FIRST..16 {
+            out[c][q] = row[c];
+        }
+    }
+}
+
+/// x_ij and v_ij of the neighbours `idx` (at most CHUNK), formed in f64 and rounded into
+/// f32 lanes: whole groups of four by `gather_avx2::differences_f32` where AVX2 is at hand
+/// (the same values), the rest one by one.
+///
+/// # Safety
+/// Every index of `idx` is below the length of `x` and `v`; `largest` is the largest.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+unsafe fn differences<const D: usize>(
+    xi: [f64; D],
+    vi: [f64; D],
+    x: &[[f64; D]],
+    v: &[[f64; D]],
+    idx: &[u32],
+    largest: usize,
+    out: (&mut [Lane; D], &mut [Lane; D]),
+) {
+    let (dx, dv) = out;
+    let len = idx.len().min(CHUNK);
+    #[cfg(target_arch = "x86_64")]
+    let done = if len > 0 && super::isa::isa() != super::isa::Isa::Baseline {
+        // SAFETY: AVX2 (the instruction set in use has it); the caller's bounds.
+        super::gather_avx2::differences_f32::<D>(idx, largest, &xi, &vi, x, v, (&mut *dx, &mut *dv))
+    } else {
+        0
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let done = {
+        let _ = largest;
+        0
+    };
+    for q in done..len {
+        let j = *idx.get_unchecked(q) as usize;
+        let (xj, vj) = (x.get_unchecked(j), v.get_unchecked(j));
+        for a in 0..D {
+            dx[a][q] = (xi[a] - xj[a]) as T;
+            dv[a][q] = (vi[a] - vj[a]) as T;
+        }
+    }
+}
+
+/// The cubic spline's (dW/dr)/r = sigma h^-(D+1) f'(q) / r from r, 1/h and 1/r (0 at
+/// r = 0), in f32 (`Kernel::grad_over_r_lanes`'s shape, branch-free).
+#[inline(always)]
+fn cubic_grad_over_r<const D: usize>(sigma: T, r: T, ih: T, ir: T) -> T {
+    let q = r * ih;
+    let t = (2.0 - q).max(0.0);
+    let u = (1.0 - q).max(0.0);
+    let ds = -0.75 * t * t + 3.0 * u * u;
+    let ih2 = ih * ih;
+    let norm = match D {
+        1 => sigma * ih2,
+        2 => sigma * ih2 * ih,
+        _ => sigma * ih2 * ih2,
+    };
+    let g = norm * ds * ir;
+    if r > 0.0 {
+        g
+    } else {
+        0.0
+    }
+}
+
+/// The sum of f32 lanes in f64, in a fixed order: four running sums of every fourth lane
+/// (one vector), then a tree (a chain of 16 dependent additions cost more than the pairs).
+#[inline(always)]
+fn wide_sum(l: &[T; W]) -> f64 {
+    let mut s = [0.0f64; 4];
+    for k in 0..W / 4 {
+        for j in 0..4 {
+            s[j] += l[4 * k + j] as f64;
+        }
+    }
+    (s[0] + s[1]) + (s[2] + s[3])
+}
+
+/// Pass 1's lanes of one chunk.
+struct Lanes1<const D: usize> {
+    x: [Lane; D],
+    v: [Lane; D],
+    row: [Lane; 16],
+    /// r, 1/h_ij, 1/r and 1/rho_j.
+    r: Lane,
+    inv_h: Lane,
+    inv_r: Lane,
+    inv_rho: Lane,
+    vf: Lane,
+    /// Partial sums of A = sum V_j v_ij (x) g and of M = -sum V_j x_ij (x) g (upper
+    /// triangle), lane by lane.
+    sa: [[[T; W]; D]; D],
+    sm: [[[T; W]; D]; D],
+}
+
+impl<const D: usize> Lanes1<D> {
+    fn new() -> Box<Self> {
+        Box::new(Lanes1 {
+            x: [[0.0; CHUNK]; D],
+            v: [[0.0; CHUNK]; D],
+            row: [[0.0; CHUNK]; 16],
+            r: [0.0; CHUNK],
+            inv_h: [0.0; CHUNK],
+            inv_r: [0.0; CHUNK],
+            inv_rho: [0.0; CHUNK],
+            vf: [0.0; CHUNK],
+            sa: [[[0.0; W]; D]; D],
+            sm: [[[0.0; W]; D]; D],
+        })
+    }
+}
+
+/// What both passes read of particle i itself.
+struct Own<const D: usize> {
+    x: [f64; D],
+    v: [f64; D],
+    h: T,
+    c: T,
+    rho: T,
+    /// sigma_i (or p_i I without strength), and L_i / 2 (with the correction).
+    sig: [[T; D]; D],
+    p: T,
+    l: [[T; D]; D],
+}
+
+/// The arrays the passes read of the neighbours.
+struct Src<'a, const D: usize> {
+    x: &'a [[f64; D]],
+    v: &'a [[f64; D]],
+    rows: &'a [Row],
+    /// The shortest of the three.
+    bound: usize,
+}
+
+/// Pass 1 of one chunk: x_ij, v_ij, h, rho and m gathered, the kernel gradient, and the
+/// chunk's share of A and M (the latter with GC) into the partial sums.
+#[inline(always)]
+fn pass1_lanes<const D: usize, const GC: bool>(
+    ln: &mut Lanes1<D>,
+    o: &Own<D>,
+    src: &Src<D>,
+    idx: &[u32],
+    sigma: T,
+) {
+    let len = idx.len().min(CHUNK);
+    let idx = &idx[..len];
+    let largest = idx.iter().fold(0u32, |m, &j| m.max(j)) as usize;
+    assert!(
+        len == 0 || largest < src.bound,
+        "pass 1: neighbour index {largest} beyond the particle arrays ({})",
+        src.bound
+    );
+    // SAFETY: every index below src.bound, the length of x, v and the rows (aligned).
+    unsafe {
+        differences(o.x, o.v, src.x, src.v, idx, largest, (&mut ln.x, &mut ln.v));
+        gather_rows::<1>(idx, src.rows, &mut ln.row);
+    }
+    for q in 0..len {
+        let mut r2 = 0.0;
+        for a in 0..D {
+            r2 += ln.x[a][q] * ln.x[a][q];
+        }
+        let r = r2.sqrt();
+        // 1/h_ij, 1/r and 1/rho_j from one division.
+        let h = 0.5 * (o.h + ln.row[H][q]);
+        let r_s = if r > 0.0 { r } else { 1.0 };
+        let rho = ln.row[RHO][q];
+        let hr = h * r_s;
+        let inv = 1.0 / (hr * rho);
+        let inv_hr = inv * rho;
+        ln.r[q] = r;
+        ln.inv_h[q] = inv_hr * r_s;
+        ln.inv_r[q] = inv_hr * h;
+        ln.inv_rho[q] = inv * hr;
+    }
+    for q in 0..len {
+        let f = cubic_grad_over_r::<D>(sigma, ln.r[q], ln.inv_h[q], ln.inv_r[q]);
+        ln.vf[q] = ln.row[M][q] * ln.inv_rho[q] * f;
+    }
+    let end = len.div_ceil(W) * W;
+    for q in len..end {
+        ln.vf[q] = 0.0;
+        for a in 0..D {
+            ln.x[a][q] = 0.0;
+            ln.v[a][q] = 0.0;
+        }
+    }
+    for a in 0..D {
+        let mut sa = ln.sa[a];
+        for blk in (0..end).step_by(W) {
+            for l in 0..W {
+                let q = blk + l;
+                let va = ln.vf[q] * ln.v[a][q];
+                for b in 0..D {
+                    sa[b][l] += va * ln.x[b][q];
+                }
+            }
+        }
+        ln.sa[a] = sa;
+    }
+    if GC {
+        let mut sm = ln.sm;
+        for blk in (0..end).step_by(W) {
+            for l in 0..W {
+                let q = blk + l;
+                let vf = ln.vf[q];
+                for a in 0..D {
+                    let xa = vf * ln.x[a][q];
+                    for b in a..D {
+                        sm[a][b][l] -= xa * ln.x[b][q];
+                    }
+                }
+            }
+        }
+        ln.sm = sm;
+    }
+}
+
+lane_dispatch! {
+    fn pass1_lanes_isa<const D: usize, const GC: bool>(
+        ln: &mut Lanes1<D>,
+        o: &Own<D>,
+        src: &Src<D>,
+        idx: &[u32],
+        sigma: T,
+    ) => pass1_lanes
+}
+
+/// Pass 1 (`kinematics::kinematics`) in single precision: the correction L_i (with
+/// `gradient_correction`), d rho/dt and grad v.
+pub fn kinematics<const D: usize>(
+    p: &Particles<D>,
+    nl: &NeighborList,
+    prm: &SphParams,
+    rates: &mut Rates<D>,
+) {
+    if prm.gradient_correction {
+        kinematics_run::<D, true>(p, nl, prm, rates)
+    } else {
+        kinematics_run::<D, false>(p, nl, prm, rates)
+    }
+}
+
+fn kinematics_run<const D: usize, const GC: bool>(
+    p: &Particles<D>,
+    nl: &NeighborList,
+    prm: &SphParams,
+    rates: &mut Rates<D>,
+) {
+    let n = rates.drho.len();
+    let np = p.x.len();
+    let mut buffer = std::mem::take(&mut rates.neighbour_scalars);
+    let rows = rows_of(&mut buffer, np);
+    pack_scalars(p, rows);
+    let rows: &[Row] = rows;
+    let src = Src {
+        x: &p.x,
+        v: &p.v,
+        rows,
+        bound: np.min(p.v.len()).min(rows.len()),
+    };
+    let sigma = prm.kernel.sigma() as T;
+    let one = |ln: &mut Lanes1<D>, i: usize| {
+        let own = Own {
+            x: p.x[i],
+            v: p.v[i],
+            h: rows[i][H],
+            c: rows[i][C],
+            rho: rows[i][RHO],
+            sig: [[0.0; D]; D],
+            p: 0.0,
+            l: [[0.0; D]; D],
+        };
+        ln.sa = [[[0.0; W]; D]; D];
+        ln.sm = [[[0.0; W]; D]; D];
+        let mut a_sum = [[0.0; D]; D];
+        let mut m = [[0.0; D]; D];
+        for chunk in nl.of(i).chunks(CHUNK) {
+            pass1_lanes_isa::<D, GC>(ln, &own, &src, chunk, sigma);
+        }
+        for a in 0..D {
+            for b in 0..D {
+                a_sum[a][b] = wide_sum(&ln.sa[a][b]);
+                if GC && b >= a {
+                    m[a][b] = wide_sum(&ln.sm[a][b]);
+                    m[b][a] = m[a][b];
+                }
+            }
+        }
+        super::kinematics::finish(&a_sum, GC.then_some(&m), p.rho[i])
+    };
+    rates.drho[..n]
+        .par_iter_mut()
+        .zip(rates.grad_v[..n].par_iter_mut())
+        .zip(super::kinematics::optional(&mut rates.half_correction, n))
+        .enumerate()
+        .for_each_init(
+            || Pooled::take(Lanes1::<D>::new),
+            |ln, (i, ((d, g), c))| {
+                let (l, grad_v, drho) = one(ln, i);
+                (*d, *g) = (drho, grad_v);
+                if let Some(c) = c {
+                    // (Halved exactly: see `Rates::half_correction`.)
+                    *c = crate::math::sym_of(&l).map(|x| 0.5 * x);
+                }
+            },
+        );
+    rates.neighbour_scalars = buffer;
+}
+
+/// Pass 2's lanes of one chunk.
+struct Lanes2<const D: usize> {
+    x: [Lane; D],
+    v: [Lane; D],
+    row: [Lane; 16],
+    r: Lane,
+    inv_h: Lane,
+    inv_r: Lane,
+    inv_den: Lane,
+    inv_rho_bar: Lane,
+    inv_rr: Lane,
+    /// The kernel factor (dW/dr)/r.
+    f: Lane,
+    acc: [Lane; D],
+    de: Lane,
+    mu: Lane,
+    /// m_j Pi_ij G_ij (the viscosity's share of the pair force; with walls).
+    av: [Lane; D],
+    sacc: [[T; W]; D],
+    sde: [T; W],
+    mu_max: T,
+}
+
+impl<const D: usize> Lanes2<D> {
+    fn new() -> Box<Self> {
+        let z = [0.0; CHUNK];
+        Box::new(Lanes2 {
+            x: [z; D],
+            v: [z; D],
+            row: [z; 16],
+            r: z,
+            inv_h: z,
+            inv_r: z,
+            inv_den: z,
+            inv_rho_bar: z,
+            inv_rr: z,
+            f: z,
+            acc: [z; D],
+            de: z,
+            mu: z,
+            av: [z; D],
+            sacc: [[0.0; W]; D],
+            sde: [0.0; W],
+            mu_max: 0.0,
+        })
+    }
+}
+
+/// The viscosity's constants in f32.
+#[derive(Clone, Copy)]
+struct Visc {
+    sigma: T,
+    eta2: T,
+    alpha: T,
+    beta: T,
+}
+
+/// Pass 2 of one chunk (`momentum_energy::lane_arithmetic` in f32): the pair accelerations
+/// and energy rates, their partial sums, and the chunk's largest -mu; with WL the
+/// viscosity's share of each pair force too.
+#[inline(always)]
+fn pass2_lanes<const D: usize, const GC: bool, const STR: bool, const WL: bool>(
+    ln: &mut Lanes2<D>,
+    o: &Own<D>,
+    src: &Src<D>,
+    idx: &[u32],
+    k: Visc,
+) {
+    let len = idx.len().min(CHUNK);
+    let idx = &idx[..len];
+    let largest = idx.iter().fold(0u32, |m, &j| m.max(j)) as usize;
+    assert!(
+        len == 0 || largest < src.bound,
+        "pass 2: neighbour index {largest} beyond the particle arrays ({})",
+        src.bound
+    );
+    // SAFETY: every index below src.bound, the length of x, v and the rows (aligned).
+    unsafe {
+        differences(o.x, o.v, src.x, src.v, idx, largest, (&mut ln.x, &mut ln.v));
+        gather_rows::<0>(idx, src.rows, &mut ln.row);
+    }
+    for q in 0..len {
+        let mut r2 = 0.0;
+        for a in 0..D {
+            r2 += ln.x[a][q] * ln.x[a][q];
+        }
+        let r = r2.sqrt();
+        ln.r[q] = r;
+        // Every reciprocal of the pair from one division, as in the f64 pass.
+        let h = 0.5 * (o.h + ln.row[H][q]);
+        let r_s = if r > 0.0 { r } else { 1.0 };
+        let den = r2 + k.eta2 * h * h;
+        let rho_bar = 0.5 * (o.rho + ln.row[RHO][q]);
+        let rr = o.rho * ln.row[RHO][q];
+        let hr = h * r_s;
+        let db = den * rho_bar;
+        let c = hr * db;
+        let inv = 1.0 / (c * rr);
+        let inv_c = inv * rr;
+        let inv_hr = inv_c * db;
+        let inv_db = inv_c * hr;
+        ln.inv_rr[q] = inv * c;
+        ln.inv_h[q] = inv_hr * r_s;
+        ln.inv_r[q] = inv_hr * h;
+        ln.inv_den[q] = inv_db * rho_bar;
+        ln.inv_rho_bar[q] = inv_db * den;
+    }
+    // (The kernel in a loop of its own: inside the next one it keeps that from vectorising.)
+    for q in 0..len {
+        ln.f[q] = cubic_grad_over_r::<D>(k.sigma, ln.r[q], ln.inv_h[q], ln.inv_r[q]);
+    }
+    pair_terms_isa::<D, GC, STR, WL>(ln, o, len, k);
+    let end = len.div_ceil(W) * W;
+    for q in len..end {
+        for a in 0..D {
+            ln.acc[a][q] = 0.0;
+        }
+        ln.de[q] = 0.0;
+        ln.mu[q] = 0.0;
+    }
+    let (mut sacc, mut sde) = (ln.sacc, ln.sde);
+    let mut top = [0.0 as T; W];
+    for blk in (0..end).step_by(W) {
+        for l in 0..W {
+            for a in 0..D {
+                sacc[a][l] += ln.acc[a][blk + l];
+            }
+            sde[l] += ln.de[blk + l];
+            let x = -ln.mu[blk + l];
+            // (A comparison that skips NaN, as f32::max does, where max would not vectorise.)
+            top[l] = if x > top[l] { x } else { top[l] };
+        }
+    }
+    (ln.sacc, ln.sde) = (sacc, sde);
+    ln.mu_max = top.iter().fold(0.0, |m, &x| if x > m { x } else { m });
+}
+
+/// The pair terms of lanes 0..len (after the gather, the reciprocals and the kernel): the
+/// accelerations, the energy rates, mu and, with WL, the viscosity's share of the force.
+#[inline(always)]
+fn pair_terms<const D: usize, const GC: bool, const STR: bool, const WL: bool>(
+    ln: &mut Lanes2<D>,
+    o: &Own<D>,
+    len: usize,
+    k: Visc,
+) {
+    let len = len.min(CHUNK);
+    for q in 0..len {
+        let f = ln.f[q];
+        let mut g: [T; D] = std::array::from_fn(|a| f * ln.x[a][q]);
+        if GC {
+            let mut gc = [0.0; D];
+            for a in 0..D {
+                let mut s = 0.0;
+                for b in 0..D {
+                    let li = o.l[a.min(b)][a.max(b)];
+                    s += (li + ln.row[COR + comp(a, b)][q]) * g[b];
+                }
+                gc[a] = s;
+            }
+            g = gc;
+        }
+        let mut vx = 0.0;
+        for a in 0..D {
+            vx += ln.v[a][q] * ln.x[a][q];
+        }
+        let h = 0.5 * (o.h + ln.row[H][q]);
+        let c_bar = 0.5 * (o.c + ln.row[C][q]);
+        let mu = h * vx.min(0.0) * ln.inv_den[q];
+        let pi = (-k.alpha * c_bar * mu + k.beta * mu * mu) * ln.inv_rho_bar[q];
+        let m = ln.row[M][q];
+        let mut vg = 0.0;
+        for a in 0..D {
+            vg += ln.v[a][q] * g[a];
+        }
+        if STR {
+            let w = m * ln.inv_rr[q];
+            let mut work = 0.0;
+            for a in 0..D {
+                let mut t = 0.0;
+                for b in 0..D {
+                    let si = o.sig[a.min(b)][a.max(b)];
+                    t += (si + ln.row[SIG + comp(a, b)][q]) * g[b];
+                    work += o.sig[a][b] * ln.v[a][q] * g[b];
+                }
+                ln.acc[a][q] = w * t - m * pi * g[a];
+            }
+            ln.de[q] = -w * work + 0.5 * (m * pi) * vg;
+        } else {
+            let fp = m * ((o.p + ln.row[SIG][q]) * ln.inv_rr[q] + pi);
+            for a in 0..D {
+                ln.acc[a][q] = 0.0 - fp * g[a];
+            }
+            ln.de[q] = m * (o.p * ln.inv_rr[q] + 0.5 * pi) * vg;
+        }
+        if WL {
+            for a in 0..D {
+                ln.av[a][q] = m * pi * g[a];
+            }
+        }
+        // (Only the pairs within the support count for the time step.)
+        ln.mu[q] = if f != 0.0 { mu } else { 0.0 };
+    }
+}
+
+lane_dispatch! {
+    fn pair_terms_isa<const D: usize, const GC: bool, const STR: bool, const WL: bool>(
+        ln: &mut Lanes2<D>,
+        o: &Own<D>,
+        len: usize,
+        k: Visc,
+    ) => pair_terms
+}
+
+lane_dispatch! {
+    fn pass2_lanes_isa<const D: usize, const GC: bool, const STR: bool, const WL: bool>(
+        ln: &mut Lanes2<D>,
+        o: &Own<D>,
+        src: &Src<D>,
+        idx: &[u32],
+        k: Visc,
+    ) => pass2_lanes
+}
+
+/// Pass 2 (`momentum_energy::momentum_energy`) in single precision: the acceleration, the
+/// energy rate, the largest mu and, with mirror walls, the walls' share of the
+/// acceleration.
+pub fn momentum_energy<const D: usize>(
+    p: &Particles<D>,
+    nl: &NeighborList,
+    prm: &SphParams,
+    rates: &mut Rates<D>,
+) {
+    let walls = rates.wall_ghost_start != usize::MAX;
+    match (prm.gradient_correction, prm.strength, walls) {
+        (false, false, false) => pass2_run::<D, false, false, false>(p, nl, prm, rates),
+        (false, true, false) => pass2_run::<D, false, true, false>(p, nl, prm, rates),
+        (true, false, false) => pass2_run::<D, true, false, false>(p, nl, prm, rates),
+        (true, true, false) => pass2_run::<D, true, true, false>(p, nl, prm, rates),
+        (false, false, true) => pass2_run::<D, false, false, true>(p, nl, prm, rates),
+        (false, true, true) => pass2_run::<D, false, true, true>(p, nl, prm, rates),
+        (true, false, true) => pass2_run::<D, true, false, true>(p, nl, prm, rates),
+        (true, true, true) => pass2_run::<D, true, true, true>(p, nl, prm, rates),
+    }
+}
+
+/// One particle's pass-2 results.
+struct Sums<const D: usize> {
+    acc: [f64; D],
+    de: f64,
+    mu: f64,
+    acc_wall: [f64; D],
+    acc_wall_av: [f64; D],
+}
+
+fn pass2_run<const D: usize, const GC: bool, const STR: bool, const WL: bool>(
+    p: &Particles<D>,
+    nl: &NeighborList,
+    prm: &SphParams,
+    rates: &mut Rates<D>,
+) {
+    assert!(
+        prm.artificial_stress.is_none() && p.av_alpha.is_empty(),
+        "the single-precision pass 2 has neither the artificial stress nor the viscosity switch"
+    );
+    let n = rates.acc.len();
+    let np = p.x.len();
+    let split = rates.wall_ghost_start;
+    let mut buffer = std::mem::take(&mut rates.neighbour_scalars);
+    let rows = rows_of(&mut buffer, np);
+    pack_rows::<D, GC, STR>(p, &rates.half_correction, rows);
+    let rows: &[Row] = rows;
+    let src = Src {
+        x: &p.x,
+        v: &p.v,
+        rows,
+        bound: np.min(p.v.len()).min(rows.len()),
+    };
+    let visc = prm.viscosity;
+    let k = Visc {
+        sigma: prm.kernel.sigma() as T,
+        eta2: (visc.eta * visc.eta) as T,
+        alpha: visc.alpha as T,
+        beta: visc.beta as T,
+    };
+    let corr = &rates.half_correction;
+    let one = |ln: &mut Lanes2<D>, i: usize| -> Sums<D> {
+        let r = &rows[i];
+        let sig = if STR {
+            stress_block::<D>(p.pressure[i], &p.stress_dev[i]).map(|row| row.map(|x| x as T))
+        } else {
+            [[0.0; D]; D]
+        };
+        let l = if GC {
+            crate::math::sym_matrix::<D>(&corr[i]).map(|row| row.map(|x| x as T))
+        } else {
+            [[0.0; D]; D]
+        };
+        let own = Own {
+            x: p.x[i],
+            v: p.v[i],
+            h: r[H],
+            c: r[C],
+            rho: r[RHO],
+            sig,
+            p: r[SIG],
+            l,
+        };
+        let mut s = Sums {
+            acc: [0.0; D],
+            de: 0.0,
+            mu: 0.0,
+            acc_wall: [0.0; D],
+            acc_wall_av: [0.0; D],
+        };
+        ln.sacc = [[0.0; W]; D];
+        ln.sde = [0.0; W];
+        for chunk in nl.of(i).chunks(CHUNK) {
+            pass2_lanes_isa::<D, GC, STR, WL>(ln, &own, &src, chunk, k);
+            s.mu = s.mu.max(ln.mu_max as f64);
+            if WL {
+                for (q, &j) in chunk.iter().enumerate() {
+                    if j as usize >= split {
+                        for a in 0..D {
+                            s.acc_wall[a] += ln.acc[a][q] as f64;
+                            s.acc_wall_av[a] -= ln.av[a][q] as f64;
+                        }
+                    }
+                }
+            }
+        }
+        for a in 0..D {
+            s.acc[a] = wide_sum(&ln.sacc[a]);
+        }
+        s.de = wide_sum(&ln.sde);
+        s
+    };
+    let init = || Pooled::take(Lanes2::<D>::new);
+    if WL {
+        rates.acc_wall.resize(n, [0.0; D]);
+        rates.acc_wall_av.resize(n, [0.0; D]);
+        rates.acc[..n]
+            .par_iter_mut()
+            .zip(rates.de[..n].par_iter_mut())
+            .zip(rates.max_mu[..n].par_iter_mut())
+            .zip(rates.acc_wall[..n].par_iter_mut())
+            .zip(rates.acc_wall_av[..n].par_iter_mut())
+            .enumerate()
+            .for_each_init(init, |ln, (i, ((((a, de), mu), aw), av))| {
+                let r = one(ln, i);
+                (*a, *de, *mu, *aw, *av) = (r.acc, r.de, r.mu, r.acc_wall, r.acc_wall_av);
+            });
+    } else {
+        rates.acc[..n]
+            .par_iter_mut()
+            .zip(rates.de[..n].par_iter_mut())
+            .zip(rates.max_mu[..n].par_iter_mut())
+            .enumerate()
+            .for_each_init(init, |ln, (i, ((a, de), mu))| {
+                let r = one(ln, i);
+                (*a, *de, *mu) = (r.acc, r.de, r.mu);
+            });
+    }
+    rates.neighbour_scalars = buffer;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kernel::Kernel;
+
+    /// The transposes put every entry of every neighbour's row where the one-by-one gather
+    /// does, for both halves and for pass 1's half, including a chunk that is not a whole
+    /// number of groups of eight.
+    #[test]
+    fn transposed_rows_are_the_rows() {
+        let n = 300;
+        let mut buf = Vec::new();
+        let rows = rows_of(&mut buf, n);
+        assert_eq!(rows.as_ptr() as usize % 64, 0, "rows not aligned");
+        for (j, r) in rows.iter_mut().enumerate() {
+            for (c, x) in r.iter_mut().enumerate() {
+                *x = (100 * j + c) as T;
+            }
+        }
+        let idx: Vec<u32> = (0..61).map(|q| (q * 37 % n) as u32).collect();
+        for isa in [
+            super::super::isa::Isa::Baseline,
+            super::super::isa::Isa::Avx2,
+        ] {
+            super::super::isa::force_isa(Some(isa));
+            let mut both = Box::new([[-1.0; CHUNK]; 16]);
+            let mut half = Box::new([[-1.0; CHUNK]; 16]);
+            // SAFETY: indices below n; the rows aligned (asserted above).
+            unsafe {
+                gather_rows::<0>(&idx, rows, &mut both);
+                gather_rows::<1>(&idx, rows, &mut half);
+            }
+            for (q, &j) in idx.iter().enumerate() {
+                for c in 0..16 {
+                    let want = (100 * j as usize + c) as T;
+                    assert_eq!(both[c][q], want, "{isa:?}: entry {c} of lane {q}");
+                    if c >= 8 {
+                        assert_eq!(half[c][q], want, "{isa:?}: pass 1, entry {c} of lane {q}");
+                    } else {
+                        assert_eq!(half[c][q], -1.0, "{isa:?}: pass 1 wrote entry {c}");
+                    }
+                }
+            }
+        }
+        super::super::isa::force_isa(None);
+    }
+
+    /// The f32 kernel factor is the f64 one to single-precision round-off, across the
+    /// support, and 0 at r = 0 and beyond 2h.
+    #[test]
+    fn kernel_factor_is_the_cubic_splines() {
+        for d in [1usize, 2, 3] {
+            let k = Kernel::new(crate::scenario::KernelKind::CubicSpline, d);
+            let h = 3.0e-4;
+            for step in 0..=50 {
+                let r = 2.2 * h * step as f64 / 50.0;
+                let want = if r > 0.0 { k.dw_dr(r, h) / r } else { 0.0 };
+                let (r32, ih, ir) = (
+                    r as T,
+                    (1.0 / h) as T,
+                    if r > 0.0 { 1.0 / r } else { 1.0 } as T,
+                );
+                let sigma = k.sigma() as T;
+                let got = match d {
+                    1 => cubic_grad_over_r::<1>(sigma, r32, ih, ir),
+                    2 => cubic_grad_over_r::<2>(sigma, r32, ih, ir),
+                    _ => cubic_grad_over_r::<3>(sigma, r32, ih, ir),
+                } as f64;
+                let scale = k.dw_dr(h, h).abs() / h;
+                assert!(
+                    (got - want).abs() <= 1e-5 * scale,
+                    "{d}D, r = {r:e}: {got:e} against {want:e}"
+                );
+            }
+        }
+    }
+}
