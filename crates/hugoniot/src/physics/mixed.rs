@@ -286,15 +286,18 @@ fn cubic_grad_over_r<const D: usize>(sigma: T, r: T, ih: T, ir: T) -> T {
     }
 }
 
-/// The sum of f32 lanes in f64, in a fixed order: four running sums of every fourth lane
-/// (one vector), then a tree (a chain of 16 dependent additions cost more than the pairs).
+/// The sum of the W = 16 f32 lanes, in a fixed order and as a tree (a chain of 16
+/// dependent additions costs more than the pairs): lanes q and q + 8 in f32 (two partial
+/// sums of a few pairs each), then in f64.
 #[inline(always)]
 fn wide_sum(l: &[T; W]) -> f64 {
-    let mut s = [0.0f64; 4];
-    for k in 0..W / 4 {
-        for j in 0..4 {
-            s[j] += l[4 * k + j] as f64;
-        }
+    let mut h = [0.0 as T; W / 2];
+    for j in 0..W / 2 {
+        h[j] = l[j] + l[j + W / 2];
+    }
+    let mut s = [0.0f64; W / 4];
+    for j in 0..W / 4 {
+        s[j] = h[j] as f64 + h[j + W / 4] as f64;
     }
     (s[0] + s[1]) + (s[2] + s[3])
 }
@@ -439,6 +442,33 @@ fn pass1_lanes<const D: usize, const GC: bool>(
     }
 }
 
+/// A and M (symmetric; with GC) from pass 1's partial sums (`wide_sum`, vectorised: 240
+/// conversions and additions a particle in 3D, which cost 7% of the step compiled for
+/// SSE2).
+#[inline(always)]
+fn pass1_sums<const D: usize, const GC: bool>(
+    ln: &Lanes1<D>,
+    out: &mut ([[f64; D]; D], [[f64; D]; D]),
+) {
+    let (a_sum, m) = out;
+    for a in 0..D {
+        for b in 0..D {
+            a_sum[a][b] = wide_sum(&ln.sa[a][b]);
+            if GC && b >= a {
+                m[a][b] = wide_sum(&ln.sm[a][b]);
+                m[b][a] = m[a][b];
+            }
+        }
+    }
+}
+
+lane_dispatch! {
+    fn pass1_sums_isa<const D: usize, const GC: bool>(
+        ln: &Lanes1<D>,
+        out: &mut ([[f64; D]; D], [[f64; D]; D]),
+    ) => pass1_sums
+}
+
 lane_dispatch! {
     fn pass1_lanes_isa<const D: usize, const GC: bool>(
         ln: &mut Lanes1<D>,
@@ -496,20 +526,12 @@ fn kinematics_run<const D: usize, const GC: bool>(
         };
         ln.sa = [[[0.0; W]; D]; D];
         ln.sm = [[[0.0; W]; D]; D];
-        let mut a_sum = [[0.0; D]; D];
-        let mut m = [[0.0; D]; D];
+        let mut sums = ([[0.0; D]; D], [[0.0; D]; D]);
         for chunk in nl.of(i).chunks(CHUNK) {
             pass1_lanes_isa::<D, GC>(ln, &own, &src, chunk, sigma);
         }
-        for a in 0..D {
-            for b in 0..D {
-                a_sum[a][b] = wide_sum(&ln.sa[a][b]);
-                if GC && b >= a {
-                    m[a][b] = wide_sum(&ln.sm[a][b]);
-                    m[b][a] = m[a][b];
-                }
-            }
-        }
+        pass1_sums_isa::<D, GC>(ln, &mut sums);
+        let (a_sum, m) = sums;
         super::kinematics::finish(&a_sum, GC.then_some(&m), p.rho[i])
     };
     rates.drho[..n]
@@ -786,6 +808,19 @@ struct Sums<const D: usize> {
     acc_wall_av: [f64; D],
 }
 
+/// The acceleration and the energy rate from pass 2's partial sums (see `pass1_sums`).
+#[inline(always)]
+fn pass2_sums<const D: usize>(ln: &Lanes2<D>, s: &mut Sums<D>) {
+    for a in 0..D {
+        s.acc[a] = wide_sum(&ln.sacc[a]);
+    }
+    s.de = wide_sum(&ln.sde);
+}
+
+lane_dispatch! {
+    fn pass2_sums_isa<const D: usize>(ln: &Lanes2<D>, s: &mut Sums<D>) => pass2_sums
+}
+
 fn pass2_run<const D: usize, const GC: bool, const STR: bool, const WL: bool>(
     p: &Particles<D>,
     nl: &NeighborList,
@@ -862,10 +897,7 @@ fn pass2_run<const D: usize, const GC: bool, const STR: bool, const WL: bool>(
                 }
             }
         }
-        for a in 0..D {
-            s.acc[a] = wide_sum(&ln.sacc[a]);
-        }
-        s.de = wide_sum(&ln.sde);
+        pass2_sums_isa::<D>(ln, &mut s);
         s
     };
     let init = || Pooled::take(Lanes2::<D>::new);
