@@ -124,12 +124,8 @@ pub(super) unsafe fn differences<const D: usize>(
 ) -> usize {
     let (dx, dv) = out;
     let idx = &idx[..idx.len().min(super::momentum_energy::CHUNK)];
-    let whole = idx.len() / 4 * 4;
-    if D == 3 {
-        if whole == 0 || largest + 1 >= x.len().min(v.len()) {
-            return 0;
-        }
-    } else if D != 2 {
+    let whole = whole_groups::<D>(idx, largest, x.len().min(v.len()));
+    if whole == 0 {
         return 0;
     }
     let (xp, vp) = (x.as_ptr() as *const f64, v.as_ptr() as *const f64);
@@ -145,6 +141,19 @@ pub(super) unsafe fn differences<const D: usize>(
         }
     }
     whole
+}
+
+/// How many of the neighbours `idx` the vector differences take, in whole groups of four:
+/// none where D is not 2 or 3, or, in 3D, where one is the last of the `len` particles
+/// (its 256-bit load would reach past the end).
+#[inline(always)]
+fn whole_groups<const D: usize>(idx: &[u32], largest: usize, len: usize) -> usize {
+    let whole = idx.len() / 4 * 4;
+    match D {
+        2 => whole,
+        3 if largest + 1 < len => whole,
+        _ => 0,
+    }
 }
 
 /// `differences` for the single-precision passes (`physics::mixed`): the same f64
@@ -169,12 +178,8 @@ pub(super) unsafe fn differences_f32<const D: usize>(
 ) -> usize {
     let (dx, dv) = out;
     let idx = &idx[..idx.len().min(super::momentum_energy::CHUNK)];
-    let whole = idx.len() / 4 * 4;
-    if D == 3 {
-        if whole == 0 || largest + 1 >= x.len().min(v.len()) {
-            return 0;
-        }
-    } else if D != 2 {
+    let whole = whole_groups::<D>(idx, largest, x.len().min(v.len()));
+    if whole == 0 {
         return 0;
     }
     let (xp, vp) = (x.as_ptr() as *const f64, v.as_ptr() as *const f64);

@@ -264,6 +264,32 @@ unsafe fn differences<const D: usize>(
     }
 }
 
+/// x_ij, v_ij and the rows (from entry 8 FIRST) of the neighbours `idx` (at most CHUNK)
+/// into lanes, after one check of the largest index; returns how many.
+#[inline(always)]
+fn gather<const D: usize, const FIRST: usize>(
+    o: &Own<D>,
+    src: &Src<D>,
+    idx: &[u32],
+    out: (&mut [Lane; D], &mut [Lane; D], &mut [Lane; 16]),
+    pass: &str,
+) -> usize {
+    let len = idx.len().min(CHUNK);
+    let idx = &idx[..len];
+    let largest = idx.iter().fold(0u32, |m, &j| m.max(j)) as usize;
+    assert!(
+        len == 0 || largest < src.bound,
+        "{pass}: neighbour index {largest} beyond the particle arrays ({})",
+        src.bound
+    );
+    // SAFETY: every index below src.bound, the length of x, v and the rows (aligned).
+    unsafe {
+        differences(o.x, o.v, src.x, src.v, idx, largest, (out.0, out.1));
+        gather_rows::<FIRST>(idx, src.rows, out.2);
+    }
+    len
+}
+
 /// The cubic spline's (dW/dr)/r = sigma h^-(D+1) f'(q) / r from r, 1/h and 1/r (0 at
 /// r = 0), in f32 (`Kernel::grad_over_r_lanes`'s shape, branch-free).
 #[inline(always)]
@@ -368,19 +394,7 @@ fn pass1_lanes<const D: usize, const GC: bool>(
     idx: &[u32],
     sigma: T,
 ) {
-    let len = idx.len().min(CHUNK);
-    let idx = &idx[..len];
-    let largest = idx.iter().fold(0u32, |m, &j| m.max(j)) as usize;
-    assert!(
-        len == 0 || largest < src.bound,
-        "pass 1: neighbour index {largest} beyond the particle arrays ({})",
-        src.bound
-    );
-    // SAFETY: every index below src.bound, the length of x, v and the rows (aligned).
-    unsafe {
-        differences(o.x, o.v, src.x, src.v, idx, largest, (&mut ln.x, &mut ln.v));
-        gather_rows::<1>(idx, src.rows, &mut ln.row);
-    }
+    let len = gather::<D, 1>(o, src, idx, (&mut ln.x, &mut ln.v, &mut ln.row), "pass 1");
     for q in 0..len {
         let mut r2 = 0.0;
         for a in 0..D {
@@ -621,19 +635,7 @@ fn pass2_lanes<const D: usize, const GC: bool, const STR: bool, const WL: bool>(
     idx: &[u32],
     k: Visc,
 ) {
-    let len = idx.len().min(CHUNK);
-    let idx = &idx[..len];
-    let largest = idx.iter().fold(0u32, |m, &j| m.max(j)) as usize;
-    assert!(
-        len == 0 || largest < src.bound,
-        "pass 2: neighbour index {largest} beyond the particle arrays ({})",
-        src.bound
-    );
-    // SAFETY: every index below src.bound, the length of x, v and the rows (aligned).
-    unsafe {
-        differences(o.x, o.v, src.x, src.v, idx, largest, (&mut ln.x, &mut ln.v));
-        gather_rows::<0>(idx, src.rows, &mut ln.row);
-    }
+    let len = gather::<D, 0>(o, src, idx, (&mut ln.x, &mut ln.v, &mut ln.row), "pass 2");
     for q in 0..len {
         let mut r2 = 0.0;
         for a in 0..D {
