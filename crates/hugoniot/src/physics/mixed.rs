@@ -151,7 +151,8 @@ fn pack_rows<const D: usize, const GC: bool, const STR: bool>(
 /// it did (the caller does the rest).
 ///
 /// # Safety
-/// The CPU has AVX2; every index of `idx` is below `rows.len()`; `rows` is 32-byte aligned.
+/// The CPU has AVX2; every index of `idx` is below `rows.len()`. (The loads do not need
+/// the rows' alignment; `rows_of` aligns them to a cache line for speed.)
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,avx")]
 unsafe fn transpose_rows<const FIRST: usize>(
@@ -166,7 +167,7 @@ unsafe fn transpose_rows<const FIRST: usize>(
         for half in FIRST..2 {
             let r: [__m256; 8] = std::array::from_fn(|k| {
                 let j = *idx.get_unchecked(q + k) as usize;
-                _mm256_load_ps(base.add(16 * j + 8 * half))
+                _mm256_loadu_ps(base.add(16 * j + 8 * half))
             });
             // The 8 x 8 transpose: pairs, then quads, then the two 128-bit halves.
             let t: [__m256; 8] = std::array::from_fn(|k| {
@@ -202,7 +203,7 @@ unsafe fn transpose_rows<const FIRST: usize>(
 /// whole groups of eight by transposes where AVX2 is at hand, the rest one by one.
 ///
 /// # Safety
-/// Every index of `idx` is below `rows.len()`; `rows` is 32-byte aligned.
+/// Every index of `idx` is below `rows.len()`.
 #[inline(always)]
 unsafe fn gather_rows<const FIRST: usize>(idx: &[u32], rows: &[Row], out: &mut [Lane; 16]) {
     let len = idx.len().min(CHUNK);
@@ -282,7 +283,7 @@ fn gather<const D: usize, const FIRST: usize>(
         "{pass}: neighbour index {largest} beyond the particle arrays ({})",
         src.bound
     );
-    // SAFETY: every index below src.bound, the length of x, v and the rows (aligned).
+    // SAFETY: every index below src.bound, the length of x, v and the rows.
     unsafe {
         differences(o.x, o.v, src.x, src.v, idx, largest, (out.0, out.1));
         gather_rows::<FIRST>(idx, src.rows, out.2);
@@ -958,7 +959,7 @@ mod tests {
             super::super::isa::force_isa(Some(isa));
             let mut both = Box::new([[-1.0; CHUNK]; 16]);
             let mut half = Box::new([[-1.0; CHUNK]; 16]);
-            // SAFETY: indices below n; the rows aligned (asserted above).
+            // SAFETY: indices below n.
             unsafe {
                 gather_rows::<0>(&idx, rows, &mut both);
                 gather_rows::<1>(&idx, rows, &mut half);

@@ -76,11 +76,25 @@ fn v1_in_mixed_precision_keeps_the_rankine_hugoniot_state() {
     assert!(dp < 1e-6, "momentum drift {dp:e}");
 }
 
+/// The Taylor bar of `sph_options` on a mirror wall (its ghosts in the lists, the wall's
+/// contact force from pass 2), without its XSPH.
+fn bar_on_mirror() -> String {
+    let t = crate::sph_options::taylor_bar(0.0, "mirror").replace("xsph = 0.5\n", "");
+    assert!(!t.contains("xsph"), "the bar still sets xsph");
+    t.replace("[sph]\n", "[sph]\ngradient_correction = true\n")
+}
+
 /// From one state mid-impact, the rates of the single-precision passes against the f64
-/// passes': single-precision round-off, not another computation.
+/// passes': single-precision round-off, not another computation. Two bars, and a bar on a
+/// mirror wall (the wall's share of the acceleration too).
 #[test]
 fn mixed_rates_are_the_double_ones_to_single_precision_round_off() {
-    let text = bars();
+    rates_against_double(&bars(), false);
+    rates_against_double(&bar_on_mirror(), true);
+}
+
+fn rates_against_double(text: &str, mirror: bool) {
+    let text = text.to_string();
     // Two runs of the f64 passes to the same state (the same bits), the second then
     // evaluated by the single-precision passes.
     let make = || {
@@ -121,6 +135,14 @@ fn mixed_rates_are_the_double_ones_to_single_precision_round_off() {
         ),
         ("max mu", worst(&a.max_mu, &b.max_mu)),
     ];
+    let mut cases = cases.to_vec();
+    if mirror {
+        cases.push(("wall acc", worst(&flat(&a.acc_wall), &flat(&b.acc_wall))));
+        cases.push((
+            "wall acc (viscous)",
+            worst(&flat(&a.acc_wall_av), &flat(&b.acc_wall_av)),
+        ));
+    }
     for (what, w) in cases {
         println!("mixed against double, {what}: {w:.2e} of its largest value");
         assert!(w > 0.0, "{what}: the same bits, not single precision");
