@@ -199,29 +199,71 @@ unsafe fn transpose_rows<const FIRST: usize>(
     whole
 }
 
-/// The rows of the neighbours `idx` (at most CHUNK) into lanes `out[c]`, c from 8 FIRST:
-/// whole groups of eight by transposes where AVX2 is at hand, the rest one by one.
+/// The rows of the neighbours `idx` (at most CHUNK) into lanes `out[c]`, c from FROM (0,
+/// 8 or H): whole groups of eight (four from H) by transposes where AVX2 is at hand, the
+/// rest one by one.
 ///
 /// # Safety
 /// Every index of `idx` is below `rows.len()`.
 #[inline(always)]
-unsafe fn gather_rows<const FIRST: usize>(idx: &[u32], rows: &[Row], out: &mut [Lane; 16]) {
+unsafe fn gather_rows<const FROM: usize>(idx: &[u32], rows: &[Row], out: &mut [Lane; 16]) {
     let len = idx.len().min(CHUNK);
     #[cfg(target_arch = "x86_64")]
-    let done = if super::isa::isa() != super::isa::Isa::Baseline {
-        // SAFETY: AVX2 (the instruction set in use has it); the caller's bounds.
-        transpose_rows::<FIRST>(idx, rows, out)
-    } else {
+    let done = if super::isa::isa() == super::isa::Isa::Baseline {
         0
+    } else if FROM == H {
+        // SAFETY: AVX2 (the instruction set in use has it); the caller's bounds.
+        transpose_scalars(idx, rows, out)
+    } else if FROM == 0 {
+        // SAFETY: as above.
+        transpose_rows::<0>(idx, rows, out)
+    } else {
+        // SAFETY: as above.
+        transpose_rows::<1>(idx, rows, out)
     };
     #[cfg(not(target_arch = "x86_64"))]
     let done = 0;
     for q in done..len {
         let row = rows.get_unchecked(*idx.get_unchecked(q) as usize);
-        for c in 8 * FIRST..16 {
+        for c in FROM..16 {
             out[c][q] = row[c];
         }
     }
+}
+
+/// Entries H, C, RHO and M (the last four, one 128-bit load a row) of four neighbours'
+/// rows at a time turned into lanes by a 4 x 4 transpose, for the first
+/// `4 * (idx.len() / 4)` neighbours; returns how many (pass 1: a quarter of the rows'
+/// loads and shuffles of `transpose_rows`).
+///
+/// # Safety
+/// The CPU has AVX2; every index of `idx` is below `rows.len()`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,avx")]
+unsafe fn transpose_scalars(idx: &[u32], rows: &[Row], out: &mut [Lane; 16]) -> usize {
+    use std::arch::x86_64::*;
+    let whole = idx.len().min(CHUNK) / 4 * 4;
+    let base = rows.as_ptr() as *const T;
+    for q in (0..whole).step_by(4) {
+        let r: [__m128; 4] = std::array::from_fn(|k| {
+            let j = *idx.get_unchecked(q + k) as usize;
+            _mm_loadu_ps(base.add(16 * j + H))
+        });
+        let t0 = _mm_unpacklo_ps(r[0], r[1]);
+        let t1 = _mm_unpacklo_ps(r[2], r[3]);
+        let t2 = _mm_unpackhi_ps(r[0], r[1]);
+        let t3 = _mm_unpackhi_ps(r[2], r[3]);
+        let o = [
+            _mm_movelh_ps(t0, t1),
+            _mm_movehl_ps(t1, t0),
+            _mm_movelh_ps(t2, t3),
+            _mm_movehl_ps(t3, t2),
+        ];
+        for c in 0..4 {
+            _mm_storeu_ps(out[H + c].as_mut_ptr().add(q), o[c]);
+        }
+    }
+    whole
 }
 
 /// x_ij and v_ij of the neighbours `idx` (at most CHUNK), formed in f64 and rounded into
@@ -265,10 +307,10 @@ unsafe fn differences<const D: usize>(
     }
 }
 
-/// x_ij, v_ij and the rows (from entry 8 FIRST) of the neighbours `idx` (at most CHUNK)
+/// x_ij, v_ij and the rows (from entry FROM) of the neighbours `idx` (at most CHUNK)
 /// into lanes, after one check of the largest index; returns how many.
 #[inline(always)]
-fn gather<const D: usize, const FIRST: usize>(
+fn gather<const D: usize, const FROM: usize>(
     o: &Own<D>,
     src: &Src<D>,
     idx: &[u32],
@@ -286,7 +328,7 @@ fn gather<const D: usize, const FIRST: usize>(
     // SAFETY: every index below src.bound, the length of x, v and the rows.
     unsafe {
         differences(o.x, o.v, src.x, src.v, idx, largest, (out.0, out.1));
-        gather_rows::<FIRST>(idx, src.rows, out.2);
+        gather_rows::<FROM>(idx, src.rows, out.2);
     }
     len
 }
@@ -395,7 +437,7 @@ fn pass1_lanes<const D: usize, const GC: bool>(
     idx: &[u32],
     sigma: T,
 ) {
-    let len = gather::<D, 1>(o, src, idx, (&mut ln.x, &mut ln.v, &mut ln.row), "pass 1");
+    let len = gather::<D, H>(o, src, idx, (&mut ln.x, &mut ln.v, &mut ln.row), "pass 1");
     for q in 0..len {
         let mut r2 = 0.0;
         for a in 0..D {
@@ -962,13 +1004,13 @@ mod tests {
             // SAFETY: indices below n.
             unsafe {
                 gather_rows::<0>(&idx, rows, &mut both);
-                gather_rows::<1>(&idx, rows, &mut half);
+                gather_rows::<H>(&idx, rows, &mut half);
             }
             for (q, &j) in idx.iter().enumerate() {
                 for c in 0..16 {
                     let want = (100 * j as usize + c) as T;
                     assert_eq!(both[c][q], want, "{isa:?}: entry {c} of lane {q}");
-                    if c >= 8 {
+                    if c >= H {
                         assert_eq!(half[c][q], want, "{isa:?}: pass 1, entry {c} of lane {q}");
                     } else {
                         assert_eq!(half[c][q], -1.0, "{isa:?}: pass 1 wrote entry {c}");
