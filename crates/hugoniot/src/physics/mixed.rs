@@ -91,6 +91,21 @@ pub fn unsupported(sph: &crate::scenario::SphConfig) -> Option<(&'static str, &'
     }
 }
 
+/// The settings the single-precision passes have (`unsupported` refuses the others in the
+/// scenario; a caller that builds `SphParams` itself gets this panic, not a run that
+/// silently leaves out, say, its summation density).
+fn check_supported(prm: &SphParams) {
+    assert!(
+        prm.kernel.kind == crate::scenario::KernelKind::CubicSpline
+            && !prm.summation_density
+            && prm.xsph == 0.0
+            && prm.artificial_stress.is_none()
+            && prm.density_diffusion == 0.0,
+        "the single-precision passes run the cubic spline with continuity density, without \
+         XSPH, artificial stress or density diffusion (see `mixed::unsupported`)"
+    );
+}
+
 /// The rows of the first `n` particles in `buf`, 64-byte aligned (a row is one cache line).
 fn rows_of(buf: &mut Vec<f64>, n: usize) -> &mut [Row] {
     const F64S: usize = std::mem::size_of::<Row>() / 8;
@@ -544,6 +559,7 @@ pub fn kinematics<const D: usize>(
     prm: &SphParams,
     rates: &mut Rates<D>,
 ) {
+    check_supported(prm);
     if prm.gradient_correction {
         kinematics_run::<D, true>(p, nl, prm, rates)
     } else {
@@ -831,6 +847,7 @@ pub fn momentum_energy<const D: usize>(
     prm: &SphParams,
     rates: &mut Rates<D>,
 ) {
+    check_supported(prm);
     let walls = rates.wall_ghost_start != usize::MAX;
     match (prm.gradient_correction, prm.strength, walls) {
         (false, false, false) => pass2_run::<D, false, false, false>(p, nl, prm, rates),
@@ -873,8 +890,8 @@ fn pass2_run<const D: usize, const GC: bool, const STR: bool, const WL: bool>(
     rates: &mut Rates<D>,
 ) {
     assert!(
-        prm.artificial_stress.is_none() && p.av_alpha.is_empty(),
-        "the single-precision pass 2 has neither the artificial stress nor the viscosity switch"
+        p.av_alpha.is_empty(),
+        "the single-precision pass 2 has no viscosity switch"
     );
     let n = rates.acc.len();
     let np = p.x.len();
