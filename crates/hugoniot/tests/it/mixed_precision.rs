@@ -150,6 +150,47 @@ fn rates_against_double(text: &str, mirror: bool) {
     }
 }
 
+/// The bench's 3D impact (a sphere into a plate, strength and the correction) at 1 mm
+/// spacing (5 000 particles), mid-impact: the 3D paths (the AVX2 differences of 3-vectors,
+/// the 3D kernel factor) against the f64 passes from one state.
+#[test]
+fn mixed_rates_in_3d_are_the_double_ones_to_single_precision_round_off() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/bench_impact_3d.toml"
+    ))
+    .unwrap();
+    let coarse = text.replace("spacing = 2.5e-4", "spacing = 1.0e-3");
+    assert_eq!(
+        coarse.matches("spacing = 1.0e-3").count(),
+        2,
+        "both bodies coarser"
+    );
+    let make = || {
+        let mut s = Simulation::<3>::new(&load(&coarse)).unwrap();
+        advance_to(&mut s, 1.0e-6);
+        s
+    };
+    let (mut double, mut single) = (make(), make());
+    single.params.mixed = true;
+    double.evaluate();
+    single.evaluate();
+    let (a, b) = (&double.rates, &single.rates);
+    for (what, w) in [
+        ("acc", worst(&flat(&a.acc), &flat(&b.acc))),
+        ("de", worst(&a.de, &b.de)),
+        ("drho", worst(&a.drho, &b.drho)),
+        (
+            "correction",
+            worst(&flat(&a.half_correction), &flat(&b.half_correction)),
+        ),
+    ] {
+        println!("3D, mixed against double, {what}: {w:.2e} of its largest value");
+        assert!(w > 0.0, "{what}: the same bits, not single precision");
+        assert!(w < 1e-4, "{what}: differs by {w:.2e} of its largest value");
+    }
+}
+
 /// A whole impact (300 steps) in mixed precision: the same bits on 1 and 2 threads and on
 /// every instruction set, and the state of the f64 run to a small fraction.
 #[test]
