@@ -114,29 +114,30 @@ fn rows_of(buf: &mut Vec<f64>, n: usize) -> &mut [Row] {
     bytemuck::cast_slice_mut(&mut buf[skip..skip + F64S * n])
 }
 
-/// h, c, rho and m of every particle into its row (what pass 1 reads).
+/// h, c, rho and m of particle j into its row (what pass 1 reads).
+#[inline(always)]
+fn pack_scalars_of<const D: usize>(p: &Particles<D>, j: usize, r: &mut Row) {
+    r[H] = p.h[j] as T;
+    r[C] = p.sound_speed[j] as T;
+    r[RHO] = p.rho[j] as T;
+    r[M] = p.mass[j] as T;
+}
+
+/// Pass 1's entries of every row (`pack_scalars_of`).
 fn pack_scalars<const D: usize>(p: &Particles<D>, rows: &mut [Row]) {
-    let n = rows.len();
-    let (h, c, rho, m) = (&p.h[..n], &p.sound_speed[..n], &p.rho[..n], &p.mass[..n]);
     rows.par_iter_mut()
         .with_min_len(4096)
         .enumerate()
-        .for_each(|(j, r)| {
-            r[H] = h[j] as T;
-            r[C] = c[j] as T;
-            r[RHO] = rho[j] as T;
-            r[M] = m[j] as T;
-        });
+        .for_each(|(j, r)| pack_scalars_of(p, j, r));
 }
 
-/// Every entry of every row (what pass 2 reads): the stress with STR (else p_j), L_j / 2
-/// with GC (else left as it is: not read).
+/// Every entry of every row (what pass 2 reads), in one sweep: the scalars, the stress
+/// with STR (else p_j), L_j / 2 with GC (else left as it is: not read).
 fn pack_rows<const D: usize, const GC: bool, const STR: bool>(
     p: &Particles<D>,
     half_correction: &[crate::math::Sym],
     rows: &mut [Row],
 ) {
-    pack_scalars(p, rows);
     let n = rows.len();
     let pr = &p.pressure[..n];
     let s = if STR { &p.stress_dev[..n] } else { &[] };
@@ -145,6 +146,7 @@ fn pack_rows<const D: usize, const GC: bool, const STR: bool>(
         .with_min_len(4096)
         .enumerate()
         .for_each(|(j, r)| {
+            pack_scalars_of(p, j, r);
             if STR {
                 for c in 0..6 {
                     r[SIG + c] = (if c < 3 { s[j][c] - pr[j] } else { s[j][c] }) as T;
