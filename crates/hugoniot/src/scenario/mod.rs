@@ -12,7 +12,7 @@ mod parse;
 pub use echo::to_toml;
 pub use error::{ScenarioError, SpanMap};
 pub use model::*;
-pub use parse::{check_supported, load, parse, parse_unchecked, UNSUPPORTED};
+pub use parse::{check_supported, known_keys, load, parse, parse_unchecked, UNSUPPORTED};
 
 /// A parsed scenario with the source it came from and the position of every key.
 #[derive(Debug, Clone)]

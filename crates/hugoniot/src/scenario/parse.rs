@@ -651,6 +651,112 @@ const TOP_KEYS: &[&str] = &[
     "output",
 ];
 
+// The accepted keys of each table, as `Tab::allow` checks them (the material models'
+// keys are in `EOS_MODELS`, `STRENGTH_MODELS` and `FAILURE_MODELS`).
+const TIME_KEYS: &[&str] = &["end", "cfl", "dt_max", "output_every", "history_every"];
+const SPH_KEYS: &[&str] = &[
+    "kernel",
+    "h_factor",
+    "variable_h",
+    "h_limits",
+    "density",
+    "viscosity",
+    "xsph",
+    "artificial_stress",
+    "gradient_correction",
+    "neighbour_skin",
+    "density_diffusion",
+    "precision",
+];
+const VISCOSITY_KEYS: &[&str] = &["alpha", "beta", "eta", "switch", "alpha_min", "decay"];
+const ARTIFICIAL_STRESS_KEYS: &[&str] = &["epsilon", "n"];
+const MATERIAL_KEYS: &[&str] = &[
+    "density",
+    "specific_heat",
+    "eos",
+    "strength",
+    "failure",
+    "viscosity",
+];
+const BODY_KEYS: &[&str] = &[
+    "name",
+    "material",
+    "shape",
+    "spacing",
+    "velocity",
+    "angular_velocity",
+    "rotate",
+    "translate",
+    "temperature",
+    "internal_energy",
+    "lattice_origin",
+];
+const ROTATE_KEYS: &[&str] = &["axis", "degrees"];
+const BOX_KEYS: &[&str] = &["min", "max"];
+const SPHERE_KEYS: &[&str] = &["center", "radius"];
+const SHELL_KEYS: &[&str] = &["center", "outer_radius", "thickness"];
+const CYLINDER_KEYS: &[&str] = &["base", "axis", "radius", "length"];
+const WALL_KEYS: &[&str] = &[
+    "name",
+    "point",
+    "normal",
+    "extent",
+    "contact",
+    "friction",
+    "gauge_cell",
+];
+const CONTACT_KEYS: &[&str] = &["model", "stiffness"];
+const SYMMETRY_PLANE_KEYS: &[&str] = &["point", "normal"];
+const PROBE_KEYS: &[&str] = &["name", "at", "follow", "fields"];
+const PROFILE_KEYS: &[&str] = &["name", "from", "to", "points", "fields"];
+const OUTPUT_KEYS: &[&str] = &["directory", "snapshot_fields", "plots"];
+
+/// Every key the parser accepts, as (table, key), from the lists it checks keys against.
+///
+/// Tables are named as in error messages, without indices: `""` is the top level,
+/// `materials.NAME` a material, `bodies` each `[[bodies]]` entry, `bodies.shape.box` a
+/// shape's own keys. A material model's constants are under `eos.MODEL`,
+/// `strength.MODEL` and `failure.MODEL` (beside `model` itself, under
+/// `materials.NAME.eos` and so on). A test checks that docs/scenario.md documents each.
+pub fn known_keys() -> Vec<(String, &'static str)> {
+    let mut out = Vec::new();
+    let mut add = |table: &str, keys: &[&'static str]| {
+        out.extend(keys.iter().map(|k| (table.to_string(), *k)));
+    };
+    add("", TOP_KEYS);
+    add("time", TIME_KEYS);
+    add("sph", SPH_KEYS);
+    add("sph.viscosity", VISCOSITY_KEYS);
+    add("sph.artificial_stress", ARTIFICIAL_STRESS_KEYS);
+    add("materials.NAME", MATERIAL_KEYS);
+    for (kind, specs) in [
+        ("eos", EOS_MODELS),
+        ("strength", STRENGTH_MODELS),
+        ("failure", FAILURE_MODELS),
+    ] {
+        add(&format!("materials.NAME.{kind}"), &["model"]);
+        for spec in specs {
+            let keys: Vec<&'static str> = spec.keys.iter().map(|k| k.0).collect();
+            add(&format!("{kind}.{}", spec.name), &keys);
+        }
+    }
+    add("bodies", BODY_KEYS);
+    add("bodies.rotate", ROTATE_KEYS);
+    add("bodies.shape", SHAPES);
+    add("bodies.shape.box", BOX_KEYS);
+    add("bodies.shape.sphere", SPHERE_KEYS);
+    add("bodies.shape.shell", SHELL_KEYS);
+    add("bodies.shape.cylinder", CYLINDER_KEYS);
+    add("bodies.shape.capsule", CYLINDER_KEYS);
+    add("walls", WALL_KEYS);
+    add("walls.contact", CONTACT_KEYS);
+    add("symmetry_planes", SYMMETRY_PLANE_KEYS);
+    add("probes", PROBE_KEYS);
+    add("profiles", PROFILE_KEYS);
+    add("output", OUTPUT_KEYS);
+    out
+}
+
 /// The default fields of probes, profiles and snapshots.
 const DEFAULT_FIELDS: [Field; 3] = [Field::Pressure, Field::Density, Field::Velocity];
 
@@ -731,7 +837,7 @@ fn read_scenario(ctx: &mut Ctx, root: &Tab, file: Option<&Path>) -> R<Scenario> 
     }
     let mut symmetry_planes = Vec::new();
     for p in &root.tables(ctx, "symmetry_planes")? {
-        p.allow(ctx, &["point", "normal"])?;
+        p.allow(ctx, SYMMETRY_PLANE_KEYS)?;
         let point = p.vec_req(ctx, "point", dimension, "one per dimension")?;
         let normal = p.vec_req(ctx, "normal", dimension, "one per dimension")?;
         nonzero(ctx, p, "normal", &normal)?;
@@ -783,10 +889,7 @@ fn read_scenario(ctx: &mut Ctx, root: &Tab, file: Option<&Path>) -> R<Scenario> 
 /// `dt_max` (s, optional cap), `output_every` (s, default end/10), `history_every` (s,
 /// default every step).
 fn read_time(ctx: &mut Ctx, t: &Tab) -> R<TimeConfig> {
-    t.allow(
-        ctx,
-        &["end", "cfl", "dt_max", "output_every", "history_every"],
-    )?;
+    t.allow(ctx, TIME_KEYS)?;
     let end = t.positive_req(ctx, "end", "s, the end time")?;
     let cfl = t.num(ctx, "cfl")?.unwrap_or(0.3);
     t.check(
@@ -819,23 +922,7 @@ fn read_time(ctx: &mut Ctx, t: &Tab) -> R<TimeConfig> {
 /// only with `density = "continuity"`), `precision` ("double" default | "mixed": the pair
 /// passes in single precision, see `physics::mixed`, which refuses the options it lacks).
 fn read_sph(ctx: &mut Ctx, t: &Tab) -> R<SphConfig> {
-    t.allow(
-        ctx,
-        &[
-            "kernel",
-            "h_factor",
-            "variable_h",
-            "h_limits",
-            "density",
-            "viscosity",
-            "xsph",
-            "artificial_stress",
-            "gradient_correction",
-            "neighbour_skin",
-            "density_diffusion",
-            "precision",
-        ],
-    )?;
+    t.allow(ctx, SPH_KEYS)?;
     let kernel = match t.choice(
         ctx,
         "kernel",
@@ -868,10 +955,7 @@ fn read_sph(ctx: &mut Ctx, t: &Tab) -> R<SphConfig> {
         switch: ViscositySwitch::None,
     };
     if let Some(v) = t.sub(ctx, "viscosity")? {
-        v.allow(
-            ctx,
-            &["alpha", "beta", "eta", "switch", "alpha_min", "decay"],
-        )?;
+        v.allow(ctx, VISCOSITY_KEYS)?;
         for (k, slot) in [
             ("alpha", &mut viscosity.alpha),
             ("beta", &mut viscosity.beta),
@@ -928,7 +1012,7 @@ fn read_sph(ctx: &mut Ctx, t: &Tab) -> R<SphConfig> {
         }),
         Some(DeValue::Table(_)) => {
             let a = t.sub(ctx, "artificial_stress")?.expect("present");
-            a.allow(ctx, &["epsilon", "n"])?;
+            a.allow(ctx, ARTIFICIAL_STRESS_KEYS)?;
             Some(ArtificialStress {
                 epsilon: a.positive(ctx, "epsilon", "dimensionless")?.unwrap_or(0.3),
                 n: a.positive(ctx, "n", "exponent")?.unwrap_or(4.0),
@@ -1314,17 +1398,7 @@ fn read_materials(ctx: &mut Ctx, t: &Tab) -> R<Vec<Material>> {
 /// default 0). A name that is a library entry starts from it; otherwise `density` and
 /// `eos` are required.
 fn read_material(ctx: &mut Ctx, t: &Tab, name: &str) -> R<Material> {
-    t.allow(
-        ctx,
-        &[
-            "density",
-            "specific_heat",
-            "eos",
-            "strength",
-            "failure",
-            "viscosity",
-        ],
-    )?;
+    t.allow(ctx, MATERIAL_KEYS)?;
     let base = library::lookup(name);
     let density = match (t.positive(ctx, "density", "kg/m^3")?, &base) {
         (Some(d), _) => d,
@@ -1532,22 +1606,7 @@ fn read_body(
     defined: &[Material],
     used: &mut Vec<Material>,
 ) -> R<Body> {
-    t.allow(
-        ctx,
-        &[
-            "name",
-            "material",
-            "shape",
-            "spacing",
-            "velocity",
-            "angular_velocity",
-            "rotate",
-            "translate",
-            "temperature",
-            "internal_energy",
-            "lattice_origin",
-        ],
-    )?;
+    t.allow(ctx, BODY_KEYS)?;
     let name = t.string_req(ctx, "name", "a unique body name")?.to_string();
     t.check(ctx, "name", !name.is_empty(), "must not be empty")?;
     let mat_name = t.string_req(
@@ -1613,7 +1672,7 @@ fn read_body(
             if dim == 1 {
                 return Err(t.bad(ctx, "rotate", "not allowed in 1D"));
             }
-            r.allow(ctx, &["axis", "degrees"])?;
+            r.allow(ctx, ROTATE_KEYS)?;
             let axis = r.vec_req(ctx, "axis", 3, "a rotation axis always has 3 components")?;
             nonzero(ctx, &r, "axis", &axis)?;
             let degrees = r.num_req(ctx, "degrees", "the rotation angle in degrees")?;
@@ -1708,7 +1767,7 @@ fn read_shape(ctx: &mut Ctx, path: &str, v: &Val, dim: usize) -> R<Shape> {
             let s = Tab::of(ctx, &kp, inner)?;
             match kind {
                 "box" => {
-                    s.allow(ctx, &["min", "max"])?;
+                    s.allow(ctx, BOX_KEYS)?;
                     let min = s.vec_req(ctx, "min", dim, pd)?;
                     let max = s.vec_req(ctx, "max", dim, pd)?;
                     s.check(
@@ -1724,13 +1783,13 @@ fn read_shape(ctx: &mut Ctx, path: &str, v: &Val, dim: usize) -> R<Shape> {
                     Ok(Shape::Box { min, max })
                 }
                 "sphere" => {
-                    s.allow(ctx, &["center", "radius"])?;
+                    s.allow(ctx, SPHERE_KEYS)?;
                     let center = s.vec_req(ctx, "center", dim, pd)?;
                     let radius = s.positive_req(ctx, "radius", "m")?;
                     Ok(Shape::Sphere { center, radius })
                 }
                 "shell" => {
-                    s.allow(ctx, &["center", "outer_radius", "thickness"])?;
+                    s.allow(ctx, SHELL_KEYS)?;
                     let center = s.vec_req(ctx, "center", dim, pd)?;
                     let outer_radius = s.positive_req(ctx, "outer_radius", "m")?;
                     let thickness = s.positive_req(ctx, "thickness", "m")?;
@@ -1761,7 +1820,7 @@ fn read_shape(ctx: &mut Ctx, path: &str, v: &Val, dim: usize) -> R<Shape> {
                             }),
                         ));
                     }
-                    s.allow(ctx, &["base", "axis", "radius", "length"])?;
+                    s.allow(ctx, CYLINDER_KEYS)?;
                     let base = s.vec_req(ctx, "base", dim, pd)?;
                     let axis = s.vec_req(ctx, "axis", dim, pd)?;
                     nonzero(ctx, &s, "axis", &axis)?;
@@ -1805,18 +1864,7 @@ fn read_shape(ctx: &mut Ctx, path: &str, v: &Val, dim: usize) -> R<Shape> {
 /// two sides; optional), `contact` ({ model = "penalty" (default) | "repulsive" | "mirror",
 /// stiffness = 0.1 }), `friction` (Coulomb, default 0), `gauge_cell` (m, optional).
 fn read_wall(ctx: &mut Ctx, t: &Tab, dim: usize) -> R<Wall> {
-    t.allow(
-        ctx,
-        &[
-            "name",
-            "point",
-            "normal",
-            "extent",
-            "contact",
-            "friction",
-            "gauge_cell",
-        ],
-    )?;
+    t.allow(ctx, WALL_KEYS)?;
     let name = t.string_req(ctx, "name", "a unique wall name")?.to_string();
     let point = t.vec_req(ctx, "point", dim, "one per dimension")?;
     let normal = t.vec_req(ctx, "normal", dim, "one per dimension")?;
@@ -1841,7 +1889,7 @@ fn read_wall(ctx: &mut Ctx, t: &Tab, dim: usize) -> R<Wall> {
     }
     let (contact, stiffness) = match t.sub(ctx, "contact")? {
         Some(c) => {
-            c.allow(ctx, &["model", "stiffness"])?;
+            c.allow(ctx, CONTACT_KEYS)?;
             let model = match c.choice(ctx, "model", &["penalty", "repulsive", "mirror"])? {
                 Some("repulsive") => ContactModel::Repulsive,
                 Some("mirror") => ContactModel::Mirror,
@@ -1878,7 +1926,7 @@ fn read_wall(ctx: &mut Ctx, t: &Tab, dim: usize) -> R<Wall> {
 /// `[[probes]]`: `name`, `at` (m) required; `follow` ("particle" default | "point"),
 /// `fields` (default pressure, density, velocity).
 fn read_probe(ctx: &mut Ctx, t: &Tab, dim: usize) -> R<Probe> {
-    t.allow(ctx, &["name", "at", "follow", "fields"])?;
+    t.allow(ctx, PROBE_KEYS)?;
     let name = t
         .string_req(ctx, "name", "a unique probe name")?
         .to_string();
@@ -1899,7 +1947,7 @@ fn read_probe(ctx: &mut Ctx, t: &Tab, dim: usize) -> R<Probe> {
 /// `[[profiles]]`: `name`, `from`, `to` (m), `points` (>= 2) required; `fields` (default
 /// pressure, density, velocity).
 fn read_profile(ctx: &mut Ctx, t: &Tab, dim: usize) -> R<Profile> {
-    t.allow(ctx, &["name", "from", "to", "points", "fields"])?;
+    t.allow(ctx, PROFILE_KEYS)?;
     let name = t
         .string_req(ctx, "name", "a unique profile name")?
         .to_string();
@@ -1938,7 +1986,7 @@ fn read_output(ctx: &mut Ctx, root: &Tab, file: Option<&Path>) -> R<OutputConfig
             plots: true,
         });
     };
-    t.allow(ctx, &["directory", "snapshot_fields", "plots"])?;
+    t.allow(ctx, OUTPUT_KEYS)?;
     let directory = match t.string(ctx, "directory")? {
         Some(d) => {
             t.check(ctx, "directory", !d.is_empty(), "must not be empty")?;

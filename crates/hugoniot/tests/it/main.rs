@@ -6,6 +6,7 @@
 mod common;
 
 mod allocation;
+mod docs_keys;
 mod fused_passes;
 mod impedance_mismatch;
 mod mixed_precision;
