@@ -94,9 +94,9 @@ fn every_parser_key_is_in_the_scenario_reference() {
                 "{shown}: no section (a heading {}) for key `{key}`",
                 expected_heading(table)
             )),
-            Some(rows) if !rows.contains(*key) => {
-                missing.push(format!("{shown}: key `{key}` has no row \"| `{key}` | ...\""))
-            }
+            Some(rows) if !rows.contains(*key) => missing.push(format!(
+                "{shown}: key `{key}` has no row \"| `{key}` | ...\""
+            )),
             Some(_) => {}
         }
     }
@@ -116,7 +116,10 @@ fn the_reference_reader_finds_rows_under_their_heading() {
     let d = documented(md);
     assert!(d[""].contains("title"));
     assert!(d["time"].contains("end"));
-    assert!(!d["time"].contains("cfl"), "a row inside a code block is not a row");
+    assert!(
+        !d["time"].contains("cfl"),
+        "a row inside a code block is not a row"
+    );
     assert!(d["eos.tait"].contains("c0"));
     assert!(!d["time"].contains("c0"));
 }
