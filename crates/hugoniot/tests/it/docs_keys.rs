@@ -21,7 +21,7 @@ fn heading_names(heading: &str) -> Vec<String> {
         .split('`')
         .skip(1)
         .step_by(2)
-        .map(|s| s.trim_matches(|c| c == '[' || c == ']').to_string())
+        .map(|s| s.trim_matches(['[', ']']).to_string())
         .collect();
     let lower = text.to_lowercase();
     names.push(lower.replace(": ", "."));
