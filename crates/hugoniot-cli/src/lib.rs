@@ -557,7 +557,7 @@ fn cmd_rigid_wall(
         "{}",
         format_wilbeck_report(name, &WilbeckImpact::new(&h, velocity), radius, length)
     );
-    if let hugoniot::eos::Eos::MieGruneisen { gamma0, a, .. } = m.eos {
+    if let hugoniot::eos::Eos::MieGruneisen(hugoniot::eos::MieGruneisen { gamma0, a, .. }) = m.eos {
         if gamma0 != 0.0 || a != 0.0 {
             println!(
                 "\nnote: `{name}` has gamma0 = {gamma0}, a = {a}; the release speed and the elastic \

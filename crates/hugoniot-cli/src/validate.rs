@@ -186,12 +186,12 @@ fn v1(set: Settings, dir: &Path, rows: &mut Vec<Row>) -> Result<()> {
     // Analytic wave paths for the x-t diagram (mm, us): the target's shock, the contact,
     // the flyer's shock to its rear face and the head of the release from there.
     let t1 = 5e-3 / m.flyer_shock_speed;
-    let eos = hugoniot::eos::Eos::MieGruneisen {
+    let eos = hugoniot::eos::Eos::MieGruneisen(hugoniot::eos::MieGruneisen {
         c0: 5328.0,
         s: 1.338,
         gamma0: 2.0,
         a: 0.0,
-    };
+    });
     let c_s = eos
         .evaluate(2785.0, m.target_density, al.energy(m.interface_velocity))
         .sound_speed_sq

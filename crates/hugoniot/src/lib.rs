@@ -15,6 +15,7 @@ pub mod boundary;
 pub mod checkpoint;
 pub mod diagnostics;
 pub mod eos;
+pub mod failure;
 pub mod geometry;
 pub mod integrate;
 pub mod kernel;

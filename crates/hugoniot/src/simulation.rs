@@ -4,13 +4,13 @@ use crate::boundary::symmetry::{Plane, Symmetry};
 use crate::boundary::walls::{self, ContactParams, Wall, WallSample, WallScratch};
 use crate::integrate::{self, HalfStep};
 use crate::kernel::Kernel;
-use crate::material::{Failure, Material, Strength};
+use crate::material::{Material, Strength};
 use crate::neighbors::NeighborList;
 use crate::particles::Particles;
 use crate::physics::{kinematics::kinematics, momentum_energy::momentum_energy, Rates, SphParams};
 use crate::scenario::{ContactModel, ViscositySwitch};
 use crate::scenario::{DensityMethod, Loaded, ScenarioError};
-use crate::strength::{self, StrengthState};
+use crate::strength::{self, StrengthContext, StrengthState};
 use crate::timing::{Lap, StageTimes};
 use rayon::prelude::*;
 
@@ -216,10 +216,10 @@ impl<const D: usize> Simulation<D> {
         self.particles.is_empty()
     }
 
-    /// Pressure and sound speed from the EOS at each particle's (rho, e).
+    /// Pressure and sound speed from the EOS at each particle's (rho, e), with the
+    /// material's failure rule on the pressure (`Failure::limit_pressure`).
     pub fn update_eos(&mut self) {
-        use crate::eos::{mie_gruneisen, Eos, EosState};
-        const L: usize = mie_gruneisen::LANES;
+        use crate::eos::{EosState, LANES as L};
         let mats = &self.materials;
         let p = &mut self.particles;
         let hits: u64 = p
@@ -230,20 +230,16 @@ impl<const D: usize> Simulation<D> {
             .zip(p.e.par_chunks(L))
             .zip(p.material.par_chunks(L))
             .zip(p.damage.par_chunks_mut(L))
-            .map(|(((((pr, c), rho), e), m), damage)| {
-                // The chunk's pressures and c^2 before the floor: as vectors where its
-                // particles share one Mie-Gruneisen material (the same bits), else one by
-                // one.
+            .zip(p.temperature.par_chunks(L))
+            .map(|((((((pr, c), rho), e), m), damage), temperature)| {
+                // The chunk's pressures and c^2 before the floor: by the model's lanes where
+                // its particles share one material (the same bits), else one by one.
                 let mut raw = [[0.0; L]; 2];
                 let first = &mats[m[0] as usize];
                 let shared = m.iter().all(|&k| k == m[0]);
-                match (
-                    &first.eos,
-                    <&[f64; L]>::try_from(rho),
-                    <&[f64; L]>::try_from(e),
-                ) {
-                    (&Eos::MieGruneisen { c0, s, gamma0, a }, Ok(rho), Ok(e)) if shared => {
-                        mie_gruneisen::lanes([c0, s, gamma0, a, first.density], rho, e, &mut raw);
+                match (<&[f64; L]>::try_from(rho), <&[f64; L]>::try_from(e)) {
+                    (Ok(rho), Ok(e)) if shared => {
+                        first.eos.unfloored_lanes(first.density, rho, e, &mut raw);
                     }
                     _ => {
                         for q in 0..m.len() {
@@ -259,33 +255,15 @@ impl<const D: usize> Simulation<D> {
                     let s = EosState::floored_at(raw[0][q], raw[1][q], floor);
                     let damage = &mut damage[q];
                     let rho = rho[q];
-                    let mut pressure = s.pressure;
-                    match mat.failure {
-                        Failure::None => {}
-                        // Cavitation / tensile failure: the pressure cannot fall below the
-                        // cutoff; the particle is marked where the cutoff acts.
-                        Failure::PressureCutoff { min_pressure } => {
-                            if pressure < min_pressure {
-                                pressure = min_pressure;
-                                *damage = 1.0;
-                            }
-                        }
-                        // A failed particle carries no tension.
-                        Failure::MaxPrincipalStress { .. } => {
-                            if *damage >= 1.0 {
-                                pressure = pressure.max(0.0);
-                            }
-                        }
-                    }
-                    pr[q] = pressure;
+                    pr[q] = mat.failure.limit_pressure(s.pressure, damage);
                     // With strength the signal is the longitudinal wave:
-                    // c_L^2 = c^2 + (4/3) G / rho (the time step and the viscosity use it).
-                    let g = if *damage >= 1.0
-                        && matches!(mat.failure, Failure::MaxPrincipalStress { .. })
-                    {
-                        0.0
+                    // c_L^2 = c^2 + (4/3) G / rho (the time step and the viscosity use it),
+                    // with G at the particle's state.
+                    let g = if mat.failure.carries_shear(*damage) {
+                        mat.strength
+                            .shear_modulus_at(mat.density, rho, pr[q], temperature[q])
                     } else {
-                        mat.strength.shear_modulus()
+                        0.0
                     };
                     c[q] = (s.sound_speed_sq + 4.0 * g / (3.0 * rho)).sqrt();
                     hits += s.floored as u64;
@@ -611,14 +589,11 @@ impl<const D: usize> Simulation<D> {
             self.strength_step(dt, Stage::Corrector);
         }
         self.update_eos();
-        // Only a `max_principal_stress` failure can change what the EOS reads (the damage):
+        // Only a failure model that checks the stress (`max_principal_stress`) can change
+        // what the EOS reads (the damage):
         // without one the second evaluation repeated the first (a tenth of the constitutive
         // stage of the peer bars).
-        if self
-            .materials
-            .iter()
-            .any(|m| matches!(m.failure, Failure::MaxPrincipalStress { .. }))
-        {
+        if self.materials.iter().any(|m| m.failure.checks_stress()) {
             self.check_principal_stress_failure();
             self.update_eos();
         }
@@ -658,10 +633,12 @@ impl<const D: usize> Simulation<D> {
 
     /// Advance the deviatoric stress, plastic strain and temperature of every particle by
     /// `dt` from the state at the start of the step (the strength hook,
-    /// `strength::update`). The predictor saves that state and the velocity gradient there
+    /// `strength::update`, given the particle's density, pressure and energy in a
+    /// `StrengthContext`). The predictor saves that state and the velocity gradient there
     /// (in the same loop) and steps with that gradient; the corrector steps from the saved
     /// state with the mean of the saved and the current gradient. Both write the particles,
-    /// so the corrector needs no copy back of the saved state.
+    /// so the corrector needs no copy back of the saved state. A particle whose failure
+    /// model says it carries no shear keeps no deviatoric stress.
     fn strength_step(&mut self, dt: f64, stage: Stage) {
         let mats = &self.materials;
         let p = &mut self.particles;
@@ -676,12 +653,15 @@ impl<const D: usize> Simulation<D> {
             .zip(p.plastic_strain[..n].par_iter_mut())
             .zip(p.plastic_strain_rate[..n].par_iter_mut())
             .zip(p.temperature[..n].par_iter_mut())
-            .zip(p.rho[..n].par_iter())
-            .zip(p.material[..n].par_iter())
+            .zip(p.rho[..n].par_iter().zip(p.pressure[..n].par_iter()))
+            .zip(p.e[..n].par_iter().zip(p.material[..n].par_iter()))
             .zip(p.damage[..n].par_iter())
             .zip(saved[..n].par_iter_mut().zip(now.par_iter()))
             .for_each(
-                |(((((((s, eps), rate), temp), &rho), &m), &damage), (sv, g_now))| {
+                |(
+                    ((((((s, eps), rate), temp), (&rho, &pressure)), (&e, &m)), &damage),
+                    (sv, g_now),
+                )| {
                     let mat = &mats[m as usize];
                     if stage == Stage::Predictor {
                         sv.state = StrengthState {
@@ -693,7 +673,7 @@ impl<const D: usize> Simulation<D> {
                         sv.grad_v = *g_now;
                     }
                     let mut st = sv.state;
-                    if damage >= 1.0 && matches!(mat.failure, Failure::MaxPrincipalStress { .. }) {
+                    if !mat.failure.carries_shear(damage) {
                         st.stress_dev = [0.0; 6];
                     } else {
                         let mut g = pad3(&sv.grad_v);
@@ -705,7 +685,16 @@ impl<const D: usize> Simulation<D> {
                                 }
                             }
                         }
-                        strength::update(&mat.strength, mat.specific_heat, rho, &g, dt, &mut st);
+                        let ctx = StrengthContext {
+                            density: rho,
+                            reference_density: mat.density,
+                            pressure,
+                            specific_energy: e,
+                            specific_heat: mat.specific_heat,
+                            grad_v: g,
+                            dt,
+                        };
+                        strength::update(&mat.strength, &ctx, &mut st);
                     }
                     *s = st.stress_dev;
                     *eps = st.plastic_strain;
@@ -715,9 +704,10 @@ impl<const D: usize> Simulation<D> {
             );
     }
 
-    /// `max_principal_stress` failure: a particle whose largest principal stress of
-    /// sigma = -p I + S exceeds the tensile strength is marked failed (damage = 1) and from
-    /// then on carries no deviatoric stress and no tension.
+    /// The failure models' check on the full stress after the strength update
+    /// (`Failure::check_stress`; `max_principal_stress`: a particle whose largest principal
+    /// stress of sigma = -p I + S exceeds the tensile strength is marked failed and from
+    /// then on carries no deviatoric stress and no tension).
     fn check_principal_stress_failure(&mut self) {
         let mats = &self.materials;
         let p = &mut self.particles;
@@ -727,21 +717,7 @@ impl<const D: usize> Simulation<D> {
             .zip(p.pressure.par_iter())
             .zip(p.material.par_iter())
             .for_each(|(((damage, s), &pr), &m)| {
-                if let Failure::MaxPrincipalStress { tensile_strength } = mats[m as usize].failure {
-                    if *damage < 1.0 {
-                        let sigma = [
-                            [s[0] - pr, s[3], s[5]],
-                            [s[3], s[1] - pr, s[4]],
-                            [s[5], s[4], s[2] - pr],
-                        ];
-                        if crate::math::sym_eigenvalues3(&sigma)[0] > tensile_strength {
-                            *damage = 1.0;
-                        }
-                    }
-                    if *damage >= 1.0 {
-                        *s = [0.0; 6];
-                    }
-                }
+                mats[m as usize].failure.check_stress(pr, s, damage);
             });
     }
 

@@ -30,8 +30,9 @@ use super::hugoniot::LinearHugoniot;
 use crate::eos::mie_gruneisen::{
     clamped_compression, hugoniot_pressure, pressure_and_sound_speed_sq, singular_compression,
 };
-use crate::eos::Eos;
+use crate::eos::{Eos, MieGruneisen};
 use crate::material::{Material, Strength};
+use crate::strength::{Elastic, ElasticPerfectlyPlastic};
 use std::fmt::Write;
 
 /// An elastic-perfectly-plastic solid with a Mie-Gruneisen EOS (gamma = gamma0, i.e. `a = 0`).
@@ -92,18 +93,18 @@ impl ElasticPlastic {
     /// nonlinear elastic Hugoniot). `None` for any other EOS or strength, or `a != 0`
     /// (the two-wave equations here, like reference.py, use gamma = gamma0).
     pub fn from_material(material: &Material) -> Option<Self> {
-        let Eos::MieGruneisen { c0, s, gamma0, a } = material.eos else {
+        let Eos::MieGruneisen(MieGruneisen { c0, s, gamma0, a }) = material.eos else {
             return None;
         };
         if a != 0.0 {
             return None;
         }
         let (shear_modulus, yield_stress) = match material.strength {
-            Strength::Elastic { shear_modulus } => (shear_modulus, f64::INFINITY),
-            Strength::ElasticPerfectlyPlastic {
+            Strength::Elastic(Elastic { shear_modulus }) => (shear_modulus, f64::INFINITY),
+            Strength::ElasticPerfectlyPlastic(ElasticPerfectlyPlastic {
                 shear_modulus,
                 yield_stress,
-            } => (shear_modulus, yield_stress),
+            }) => (shear_modulus, yield_stress),
             _ => return None,
         };
         Some(Self {

@@ -11,7 +11,7 @@
 //!
 //! SI units; up >= 0 is the particle-velocity jump across the shock (compression).
 
-use crate::eos::Eos;
+use crate::eos::{Eos, MieGruneisen};
 use crate::material::Material;
 
 /// A linear Us-up Hugoniot: reference density rho0 (kg/m^3), bulk sound speed c0 (m/s),
@@ -33,7 +33,9 @@ impl LinearHugoniot {
     /// Hugoniot (solving `p(rho, e_H(rho)) = p_H`) is not built here.
     pub fn from_material(material: &Material) -> Option<Self> {
         match material.eos {
-            Eos::MieGruneisen { c0, s, .. } => Some(Self::new(material.density, c0, s)),
+            Eos::MieGruneisen(MieGruneisen { c0, s, .. }) => {
+                Some(Self::new(material.density, c0, s))
+            }
             _ => None,
         }
     }
@@ -109,12 +111,12 @@ mod tests {
             name: "x".into(),
             density: 1000.0,
             specific_heat: None,
-            eos: Eos::MieGruneisen {
+            eos: Eos::MieGruneisen(MieGruneisen {
                 c0: 1.0,
                 s: 2.0,
                 gamma0: 0.0,
                 a: 0.0,
-            },
+            }),
             strength: Strength::None,
             failure: Failure::None,
             viscosity: 0.0,
@@ -124,7 +126,7 @@ mod tests {
             LinearHugoniot::from_material(&m),
             Some(LinearHugoniot::new(1000.0, 1.0, 2.0))
         );
-        m.eos = Eos::IdealGas { gamma: 1.4 };
+        m.eos = Eos::IdealGas(crate::eos::IdealGas { gamma: 1.4 });
         assert_eq!(LinearHugoniot::from_material(&m), None);
     }
 }

@@ -71,66 +71,16 @@ pub fn format_shock_report(flyer_name: &str, target_name: &str, m: &ImpedanceMat
 }
 
 fn strength_text(s: &Strength) -> String {
-    match *s {
+    match s {
         Strength::None => "none (hydrodynamic)".into(),
-        Strength::Elastic { shear_modulus } => format!("elastic: G = {} GPa", shear_modulus / 1e9),
-        Strength::ElasticPerfectlyPlastic {
-            shear_modulus,
-            yield_stress,
-        } => format!(
-            "elastic_perfectly_plastic: G = {} GPa, Y = {} MPa",
-            shear_modulus / 1e9,
-            yield_stress / 1e6
-        ),
-        Strength::JohnsonCook {
-            shear_modulus,
-            a,
-            b,
-            n,
-            c,
-            m,
-            reference_strain_rate,
-            room_temperature,
-            melt_temperature,
-        } => format!(
-            "johnson_cook: G = {} GPa, A = {} MPa, B = {} MPa, n = {n}, C = {c}, m = {m}, \
-             eps_dot0 = {reference_strain_rate} 1/s, T_room = {room_temperature} K, \
-             T_melt = {melt_temperature} K",
-            shear_modulus / 1e9,
-            a / 1e6,
-            b / 1e6
-        ),
-        Strength::PowerLawViscoplastic {
-            shear_modulus,
-            sigma0,
-            eps0,
-            n,
-            m,
-            reference_strain_rate,
-            alpha,
-            reference_temperature,
-        } => format!(
-            "power_law_viscoplastic: G = {} GPa, sigma0 = {} MPa, eps0 = {eps0}, n = {n}, \
-             m = {m}, eps_dot0 = {reference_strain_rate} 1/s, alpha = {alpha} 1/K, \
-             T_ref = {reference_temperature} K",
-            shear_modulus / 1e9,
-            sigma0 / 1e6
-        ),
+        _ => format!("{}: {}", s.model_name(), s.describe()),
     }
 }
 
 fn failure_text(f: &Failure) -> String {
-    match *f {
+    match f {
         Failure::None => "none".into(),
-        Failure::PressureCutoff { min_pressure } => {
-            format!("pressure_cutoff: p_min = {} Pa", short_number(min_pressure))
-        }
-        Failure::MaxPrincipalStress { tensile_strength } => {
-            format!(
-                "max_principal_stress: sigma_t = {} MPa",
-                tensile_strength / 1e6
-            )
-        }
+        _ => format!("{}: {}", f.model_name(), f.describe()),
     }
 }
 

@@ -77,7 +77,7 @@ pub fn energies<const D: usize>(p: &Particles<D>, materials: &[Material]) -> Ene
 /// it is the same integral of its reference curve; other equations of state give 0.
 pub fn volumetric_elastic_energy(mat: &Material, mass: f64, rho: f64) -> f64 {
     match mat.eos {
-        crate::eos::Eos::MieGruneisen { c0, s, .. } => {
+        crate::eos::Eos::MieGruneisen(crate::eos::MieGruneisen { c0, s, .. }) => {
             let eta = 1.0 - mat.density / rho;
             if eta <= 0.0 {
                 return 0.0;

@@ -4,12 +4,57 @@
 //! At e = 0 both p and c vanish: a gas body needs its internal energy set
 //! (`internal_energy = p/((gamma - 1) rho)`, e.g. 206 786 J/kg for air at 101 325 Pa).
 
+use super::EosModel;
+use crate::material::model::{ensure, required, Model, Param, ParamError};
+
 /// Pressure (Pa) and unfloored squared sound speed (m^2/s^2):
 /// `dp/drho|_e = (gamma - 1) e`, `dp/de|_rho = (gamma - 1) rho`, so
 /// `c^2 = (gamma - 1) e + p (gamma - 1)/rho = gamma (gamma - 1) e`.
 pub fn pressure_and_sound_speed_sq(gamma: f64, rho: f64, e: f64) -> (f64, f64) {
     let pressure = (gamma - 1.0) * rho * e;
     (pressure, gamma * (gamma - 1.0) * e)
+}
+
+/// The constant of the ideal gas: `eos = { model = "ideal_gas", gamma }`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IdealGas {
+    /// Ratio of specific heats, > 1.
+    pub gamma: f64,
+}
+
+/// The ratio of specific heats of a gas must exceed 1 (shared with the stiffened gas).
+pub(super) fn check_gamma(gamma: f64) -> Result<(), ParamError> {
+    ensure(gamma > 1.0, "gamma", || {
+        format!("the ratio of specific heats must be > 1, got {gamma:?}")
+    })
+}
+
+impl Model for IdealGas {
+    const NAME: &'static str = "ideal_gas";
+    const PARAMS: &'static [Param] = &[required("gamma", "", "ratio of specific heats, > 1")];
+    fn from_values(v: &[f64]) -> Self {
+        IdealGas { gamma: v[0] }
+    }
+    fn values(&self) -> Vec<f64> {
+        vec![self.gamma]
+    }
+    fn check(&self) -> Result<(), ParamError> {
+        check_gamma(self.gamma)
+    }
+}
+
+impl EosModel for IdealGas {
+    #[inline]
+    fn pressure_and_sound_speed_sq(&self, _rho0: f64, rho: f64, e: f64) -> (f64, f64) {
+        pressure_and_sound_speed_sq(self.gamma, rho, e)
+    }
+    /// 0: p = 0 at e = 0 (the actual c = sqrt(gamma (gamma - 1) e) needs e).
+    fn reference_sound_speed(&self, _rho0: f64) -> f64 {
+        0.0
+    }
+    fn describe(&self) -> String {
+        format!("gamma = {}", self.gamma)
+    }
 }
 
 #[cfg(test)]

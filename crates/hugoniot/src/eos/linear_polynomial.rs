@@ -9,6 +9,9 @@
 //! (mu < 0). Note LS-DYNA's E is per *reference* volume: E = rho0 e, not rho e.
 //! Units: c0..c3 in Pa, c4..c6 dimensionless, p in Pa. Compression positive.
 
+use super::{short_number, EosModel};
+use crate::material::model::{optional, Model, Param};
+
 /// Pressure (Pa) and unfloored squared sound speed (m^2/s^2), with
 /// `dp/drho|_e = [c1 + 2 c2 mu + 3 c3 mu^2 + (c5 + 2 c6 mu) E]/rho0`,
 /// `dp/de|_rho = (c4 + c5 mu + c6 mu^2) rho0`, `c^2 = dp/drho + p/rho^2 dp/de`.
@@ -23,6 +26,59 @@ pub fn pressure_and_sound_speed_sq(c: &[f64; 7], rho0: f64, rho: f64, e: f64) ->
     let dp_drho = dp_dmu / rho0;
     let dp_de = energy_coefficient * rho0;
     (pressure, dp_drho + pressure / (rho * rho) * dp_de)
+}
+
+/// The constants `c0 .. c6` of the linear polynomial EOS (module doc):
+/// `eos = { model = "linear_polynomial", c0, ..., c6 }`, each default 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinearPolynomial {
+    pub c: [f64; 7],
+}
+
+impl Model for LinearPolynomial {
+    const NAME: &'static str = "linear_polynomial";
+    const PARAMS: &'static [Param] = &[
+        optional("c0", "Pa", 0.0, "constant pressure"),
+        optional("c1", "Pa", 0.0, "coefficient of mu"),
+        optional("c2", "Pa", 0.0, "coefficient of mu^2 (compression only)"),
+        optional("c3", "Pa", 0.0, "coefficient of mu^3"),
+        optional("c4", "", 0.0, "coefficient of E = rho0 e"),
+        optional("c5", "", 0.0, "coefficient of mu E"),
+        optional("c6", "", 0.0, "coefficient of mu^2 E (compression only)"),
+    ];
+    fn from_values(v: &[f64]) -> Self {
+        LinearPolynomial {
+            c: [v[0], v[1], v[2], v[3], v[4], v[5], v[6]],
+        }
+    }
+    fn values(&self) -> Vec<f64> {
+        self.c.to_vec()
+    }
+}
+
+impl EosModel for LinearPolynomial {
+    #[inline]
+    fn pressure_and_sound_speed_sq(&self, rho0: f64, rho: f64, e: f64) -> (f64, f64) {
+        pressure_and_sound_speed_sq(&self.c, rho0, rho, e)
+    }
+    /// `sqrt((c1 + c0 c4)/rho0)` (0 if negative).
+    fn reference_sound_speed(&self, rho0: f64) -> f64 {
+        let c = &self.c;
+        ((c[1] + c[0] * c[4]) / rho0).max(0.0).sqrt()
+    }
+    fn describe(&self) -> String {
+        let c = &self.c;
+        format!(
+            "c0 = {} Pa, c1 = {} Pa, c2 = {} Pa, c3 = {} Pa, c4 = {}, c5 = {}, c6 = {}",
+            short_number(c[0]),
+            short_number(c[1]),
+            short_number(c[2]),
+            short_number(c[3]),
+            short_number(c[4]),
+            short_number(c[5]),
+            short_number(c[6])
+        )
+    }
 }
 
 #[cfg(test)]

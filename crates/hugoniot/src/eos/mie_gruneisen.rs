@@ -103,8 +103,8 @@ pub fn pressure_and_sound_speed_sq(
     (pressure, dp_drho + pressure / (rho * rho) * dp_de)
 }
 
-/// Particles of one material side by side in [`lanes`].
-pub const LANES: usize = 8;
+use super::{EosModel, LANES};
+use crate::material::model::{ensure, optional, required, Model, Param, ParamError};
 
 /// [`pressure_and_sound_speed_sq`] of `LANES` particles of one material at once:
 /// `out[0]` the pressures, `out[1]` the squared sound speeds. The same expression lane by
@@ -135,6 +135,76 @@ crate::physics::isa::lane_dispatch! {
 /// `out[1]` the unfloored squared sound speeds.
 pub fn lanes(param: [f64; 5], rho: &[f64; LANES], e: &[f64; LANES], out: &mut [[f64; LANES]; 2]) {
     lanes_isa(param, rho, e, out);
+}
+
+/// The constants of the Mie-Gruneisen EOS (module doc): `eos = { model = "mie_gruneisen",
+/// c0, s, gamma0, a }`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MieGruneisen {
+    /// Bulk sound speed of the Us-up fit, m/s.
+    pub c0: f64,
+    /// Slope of the Us-up fit.
+    pub s: f64,
+    /// Gruneisen coefficient at the reference density.
+    pub gamma0: f64,
+    /// First-order volume correction to gamma0.
+    pub a: f64,
+}
+
+impl Model for MieGruneisen {
+    const NAME: &'static str = "mie_gruneisen";
+    const PARAMS: &'static [Param] = &[
+        required("c0", "m/s", "bulk sound speed of the linear Us-up fit Us = c0 + s up"),
+        required("s", "", "slope of the Us-up fit"),
+        required("gamma0", "", "Gruneisen coefficient at rho0"),
+        optional("a", "", 0.0, "first-order volume correction, gamma = gamma0 + a mu"),
+    ];
+    fn from_values(v: &[f64]) -> Self {
+        MieGruneisen {
+            c0: v[0],
+            s: v[1],
+            gamma0: v[2],
+            a: v[3],
+        }
+    }
+    fn values(&self) -> Vec<f64> {
+        vec![self.c0, self.s, self.gamma0, self.a]
+    }
+    fn check(&self) -> Result<(), ParamError> {
+        let (c0, s) = (self.c0, self.s);
+        ensure(c0 > 0.0, "c0", || {
+            format!("the bulk sound speed (m/s) must be > 0, got {c0:?}")
+        })?;
+        ensure(s >= 0.0, "s", || {
+            format!("the Us-up slope must be >= 0, got {s:?}")
+        })
+    }
+}
+
+impl EosModel for MieGruneisen {
+    #[inline]
+    fn pressure_and_sound_speed_sq(&self, rho0: f64, rho: f64, e: f64) -> (f64, f64) {
+        pressure_and_sound_speed_sq(self.c0, self.s, self.gamma0, self.a, rho0, rho, e)
+    }
+    /// c0, for any gamma0 and a (p = 0 there).
+    fn reference_sound_speed(&self, _rho0: f64) -> f64 {
+        self.c0
+    }
+    fn describe(&self) -> String {
+        let MieGruneisen { c0, s, gamma0, a } = *self;
+        format!("c0 = {c0} m/s, s = {s}, gamma0 = {gamma0}, a = {a}")
+    }
+    /// As vectors where the CPU has them ([`lanes`]): the same bits.
+    #[inline]
+    fn unfloored_lanes(
+        &self,
+        rho0: f64,
+        rho: &[f64; LANES],
+        e: &[f64; LANES],
+        out: &mut [[f64; LANES]; 2],
+    ) {
+        lanes([self.c0, self.s, self.gamma0, self.a, rho0], rho, e, out);
+    }
 }
 
 #[cfg(test)]

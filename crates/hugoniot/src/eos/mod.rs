@@ -1,45 +1,100 @@
 //! Equations of state: given density and specific internal energy, return pressure and
 //! the squared sound speed. One file per model; `Eos` dispatches by enum match.
 
-pub mod ideal_gas;
-pub mod linear_polynomial;
-pub mod mie_gruneisen;
-pub mod stiffened_gas;
-pub mod tait;
+use crate::material::model::Model;
 
-/// An equation of state (PHYSICS.md section 5, SCENARIO.md `eos.model`).
-#[derive(Debug, Clone, PartialEq)]
-pub enum Eos {
-    /// Linear Us-up Hugoniot reference, Hugoniot-consistent form
-    /// p = (1 - gamma0 eta/2) p_H(mu) + gamma0 rho0 e (+ a mu first-order volume correction
-    /// to gamma: gamma0 -> gamma0 + a mu).
-    MieGruneisen {
-        c0: f64,
-        s: f64,
-        gamma0: f64,
-        a: f64,
-    },
-    /// LS-DYNA *EOS_LINEAR_POLYNOMIAL: c = [c0, ..., c6], mu = rho/rho0 - 1, energy per
-    /// reference volume E = rho0 e.
-    LinearPolynomial { c: [f64; 7] },
-    /// Tait: p = rho0 c0^2/gamma [(rho/rho0)^gamma - 1] + p0.
-    Tait { c0: f64, gamma: f64, p0: f64 },
-    /// Ideal gas: p = (gamma - 1) rho e.
-    IdealGas { gamma: f64 },
-    /// Stiffened gas: p = (gamma - 1) rho e - gamma p_inf.
-    StiffenedGas { gamma: f64, p_inf: f64 },
-}
+/// Particles of one material side by side in [`EosModel::unfloored_lanes`] (the chunk of
+/// `Simulation::update_eos`).
+pub const LANES: usize = 8;
 
-impl Eos {
-    pub fn model_name(&self) -> &'static str {
-        match self {
-            Eos::MieGruneisen { .. } => "mie_gruneisen",
-            Eos::LinearPolynomial { .. } => "linear_polynomial",
-            Eos::Tait { .. } => "tait",
-            Eos::IdealGas { .. } => "ideal_gas",
-            Eos::StiffenedGas { .. } => "stiffened_gas",
+/// An equation of state (PHYSICS.md section 5): given the reference density rho0, the
+/// density rho and the specific internal energy e, the pressure and the squared sound
+/// speed, before the floor of [`Eos::evaluate`].
+pub trait EosModel: Model {
+    /// Pressure (Pa, compression positive) and unfloored squared sound speed
+    /// `c^2 = dp/drho|_e + (p/rho^2) dp/de|_rho` (m^2/s^2) at `rho` (kg/m^3, > 0) and `e`
+    /// (J/kg) of a material of reference density `rho0` (kg/m^3).
+    fn pressure_and_sound_speed_sq(&self, rho0: f64, rho: f64, e: f64) -> (f64, f64);
+    /// Bulk sound speed at the reference state rho = rho0, e = 0 (or the model's state of
+    /// zero pressure), m/s, unfloored; it sets the floor of c^2.
+    fn reference_sound_speed(&self, rho0: f64) -> f64;
+    /// The constants as `key = value unit` text, for `hugoniot materials`.
+    fn describe(&self) -> String;
+    /// [`EosModel::pressure_and_sound_speed_sq`] of `LANES` particles of this material:
+    /// `out[0]` the pressures, `out[1]` the unfloored c^2. A model may evaluate them as
+    /// vectors; it must give the bits of one particle at a time.
+    #[inline]
+    fn unfloored_lanes(
+        &self,
+        rho0: f64,
+        rho: &[f64; LANES],
+        e: &[f64; LANES],
+        out: &mut [[f64; LANES]; 2],
+    ) {
+        for l in 0..LANES {
+            (out[0][l], out[1][l]) = self.pressure_and_sound_speed_sq(rho0, rho[l], e[l]);
         }
     }
+}
+
+/// The EOS registry: one line per model, `Variant => file::Struct` (the file is
+/// `eos/file.rs`, the struct its constants, implementing [`Model`] and [`EosModel`]).
+macro_rules! eos_registry {
+    ($( $Variant:ident => $module:ident :: $Model:ident ),* $(,)?) => {
+        crate::model_enum! {
+            /// An equation of state (PHYSICS.md section 5, SCENARIO.md `eos.model`): one
+            /// variant per registered model, holding its constants.
+            enum Eos { $( $Variant => $module :: $Model ),* }
+        }
+
+        impl Eos {
+            /// The model's pressure (Pa) and squared sound speed (m^2/s^2) before the floor
+            /// (see [`Eos::evaluate`]).
+            #[inline]
+            pub fn unfloored(&self, rho0: f64, rho: f64, e: f64) -> (f64, f64) {
+                match self {
+                    $( Eos::$Variant(m) => m.pressure_and_sound_speed_sq(rho0, rho, e), )*
+                }
+            }
+
+            /// [`Eos::unfloored`] of `LANES` particles of this material (the same bits).
+            #[inline]
+            pub fn unfloored_lanes(
+                &self,
+                rho0: f64,
+                rho: &[f64; LANES],
+                e: &[f64; LANES],
+                out: &mut [[f64; LANES]; 2],
+            ) {
+                match self {
+                    $( Eos::$Variant(m) => m.unfloored_lanes(rho0, rho, e, out), )*
+                }
+            }
+
+            /// Bulk sound speed at the reference state, m/s (unfloored; each model's
+            /// `reference_sound_speed` says which state).
+            pub fn reference_sound_speed(&self, rho0: f64) -> f64 {
+                match self {
+                    $( Eos::$Variant(m) => m.reference_sound_speed(rho0), )*
+                }
+            }
+
+            /// The model's parameters as `key = value unit` text, for `hugoniot materials`.
+            pub fn describe(&self) -> String {
+                match self {
+                    $( Eos::$Variant(m) => m.describe(), )*
+                }
+            }
+        }
+    };
+}
+
+eos_registry! {
+    MieGruneisen => mie_gruneisen::MieGruneisen,
+    LinearPolynomial => linear_polynomial::LinearPolynomial,
+    Tait => tait::Tait,
+    IdealGas => ideal_gas::IdealGas,
+    StiffenedGas => stiffened_gas::StiffenedGas,
 }
 
 /// Pressure and squared sound speed returned by [`Eos::evaluate`].
@@ -99,27 +154,6 @@ impl Eos {
         EosState::floored_at(pressure, c2, self.sound_speed_sq_floor(rho0))
     }
 
-    /// The model's pressure (Pa) and squared sound speed (m^2/s^2) before the floor (see
-    /// [`Eos::evaluate`]).
-    #[inline]
-    pub fn unfloored(&self, rho0: f64, rho: f64, e: f64) -> (f64, f64) {
-        match *self {
-            Eos::MieGruneisen { c0, s, gamma0, a } => {
-                mie_gruneisen::pressure_and_sound_speed_sq(c0, s, gamma0, a, rho0, rho, e)
-            }
-            Eos::LinearPolynomial { ref c } => {
-                linear_polynomial::pressure_and_sound_speed_sq(c, rho0, rho, e)
-            }
-            Eos::Tait { c0, gamma, p0 } => {
-                tait::pressure_and_sound_speed_sq(c0, gamma, p0, rho0, rho)
-            }
-            Eos::IdealGas { gamma } => ideal_gas::pressure_and_sound_speed_sq(gamma, rho, e),
-            Eos::StiffenedGas { gamma, p_inf } => {
-                stiffened_gas::pressure_and_sound_speed_sq(gamma, p_inf, rho, e)
-            }
-        }
-    }
-
     /// Pressure only, Pa (see [`Eos::evaluate`]).
     pub fn pressure(&self, rho0: f64, rho: f64, e: f64) -> f64 {
         self.evaluate(rho0, rho, e).pressure
@@ -131,51 +165,6 @@ impl Eos {
         let c =
             (SOUND_SPEED_FLOOR_FRACTION * self.reference_sound_speed(rho0)).max(MIN_SOUND_SPEED);
         c * c
-    }
-
-    /// Bulk sound speed at the reference state rho = rho0, e = 0, m/s (unfloored):
-    /// - Mie-Gruneisen: c0 (for any gamma0 and a, since p = 0 there).
-    /// - linear polynomial: `sqrt((c1 + c0 c4)/rho0)` (0 if negative).
-    /// - Tait: c0.
-    /// - ideal gas: 0 (p = 0 at e = 0; the actual c = sqrt(gamma (gamma - 1) e) needs e).
-    /// - stiffened gas: at e = 0 c^2 < 0, so we take the state p = 0 instead,
-    ///   `sqrt(gamma p_inf/rho0)` (0 for p_inf = 0).
-    pub fn reference_sound_speed(&self, rho0: f64) -> f64 {
-        match *self {
-            Eos::MieGruneisen { c0, .. } | Eos::Tait { c0, .. } => c0,
-            Eos::LinearPolynomial { ref c } => ((c[1] + c[0] * c[4]) / rho0).max(0.0).sqrt(),
-            Eos::IdealGas { .. } => 0.0,
-            Eos::StiffenedGas { gamma, p_inf } => (gamma * p_inf / rho0).max(0.0).sqrt(),
-        }
-    }
-
-    /// The model's parameters as `key = value unit` text, for `hugoniot materials`.
-    pub fn describe(&self) -> String {
-        match *self {
-            Eos::MieGruneisen { c0, s, gamma0, a } => {
-                format!("c0 = {c0} m/s, s = {s}, gamma0 = {gamma0}, a = {a}")
-            }
-            Eos::LinearPolynomial { ref c } => format!(
-                "c0 = {} Pa, c1 = {} Pa, c2 = {} Pa, c3 = {} Pa, c4 = {}, c5 = {}, c6 = {}",
-                short_number(c[0]),
-                short_number(c[1]),
-                short_number(c[2]),
-                short_number(c[3]),
-                short_number(c[4]),
-                short_number(c[5]),
-                short_number(c[6])
-            ),
-            Eos::Tait { c0, gamma, p0 } => {
-                format!(
-                    "c0 = {c0} m/s, gamma = {gamma}, p0 = {} Pa",
-                    short_number(p0)
-                )
-            }
-            Eos::IdealGas { gamma } => format!("gamma = {gamma}"),
-            Eos::StiffenedGas { gamma, p_inf } => {
-                format!("gamma = {gamma}, p_inf = {} Pa", short_number(p_inf))
-            }
-        }
     }
 }
 
@@ -197,12 +186,12 @@ mod tests {
     use super::*;
 
     fn al2024() -> Eos {
-        Eos::MieGruneisen {
+        Eos::MieGruneisen(MieGruneisen {
             c0: 5328.0,
             s: 1.338,
             gamma0: 2.0,
             a: 0.0,
-        }
+        })
     }
 
     #[test]
@@ -220,18 +209,18 @@ mod tests {
         assert_eq!(al2024().reference_sound_speed(2785.0), 5328.0);
         let c = al2024().evaluate(2785.0, 2785.0, 0.0).sound_speed_sq.sqrt();
         assert!((c / 5328.0 - 1.0).abs() < 1e-14);
-        let lp = Eos::LinearPolynomial {
+        let lp = Eos::LinearPolynomial(LinearPolynomial {
             c: [0.0, 2.25e9, 0.0, 0.0, 0.0, 0.0, 0.0],
-        };
+        });
         assert!((lp.reference_sound_speed(1000.0) - 1500.0).abs() < 1e-9);
         assert_eq!(
-            Eos::IdealGas { gamma: 1.4 }.reference_sound_speed(1.225),
+            Eos::IdealGas(IdealGas { gamma: 1.4 }).reference_sound_speed(1.225),
             0.0
         );
-        let sg = Eos::StiffenedGas {
+        let sg = Eos::StiffenedGas(StiffenedGas {
             gamma: 4.4,
             p_inf: 6e8,
-        };
+        });
         let c_ref = sg.reference_sound_speed(1000.0);
         let e0 = 4.4 * 6e8 / (3.4 * 1000.0);
         let st = sg.evaluate(1000.0, 1000.0, e0);
@@ -242,22 +231,22 @@ mod tests {
     #[test]
     fn sound_speed_floor() {
         // Stiffened gas at e = 0 has c^2 < 0: floored at (1e-3 c_ref)^2.
-        let sg = Eos::StiffenedGas {
+        let sg = Eos::StiffenedGas(StiffenedGas {
             gamma: 4.4,
             p_inf: 6e8,
-        };
+        });
         let st = sg.evaluate(1000.0, 1000.0, 0.0);
         assert!(st.floored);
         let c_ref = sg.reference_sound_speed(1000.0);
         assert!((st.sound_speed_sq / (1e-3 * c_ref).powi(2) - 1.0).abs() < 1e-12);
         assert_eq!(st.pressure, -4.4 * 6e8);
         // Ideal gas at e = 0: c = 0, floored at MIN_SOUND_SPEED.
-        let st = Eos::IdealGas { gamma: 1.4 }.evaluate(1.225, 1.225, 0.0);
+        let st = Eos::IdealGas(IdealGas { gamma: 1.4 }).evaluate(1.225, 1.225, 0.0);
         assert!(st.floored);
         assert_eq!(st.sound_speed_sq, MIN_SOUND_SPEED * MIN_SOUND_SPEED);
         // A normal state is not floored.
         assert!(
-            !Eos::IdealGas { gamma: 1.4 }
+            !Eos::IdealGas(IdealGas { gamma: 1.4 })
                 .evaluate(1.225, 1.225, 2e5)
                 .floored
         );

@@ -8,6 +8,9 @@
 //!
 //! Units: rho, rho0 kg/m^3, c0 m/s, p and p0 Pa. Compression positive.
 
+use super::{short_number, EosModel};
+use crate::material::model::{ensure, optional, required, Model, Param, ParamError};
+
 /// Pressure (Pa) and squared sound speed (m^2/s^2) of the Tait EOS (module doc).
 pub fn pressure_and_sound_speed_sq(
     c0: f64,
@@ -20,6 +23,63 @@ pub fn pressure_and_sound_speed_sq(
     let b = rho0 * c0 * c0 / gamma;
     let pressure = b * (ratio.powf(gamma) - 1.0) + p0;
     (pressure, c0 * c0 * ratio.powf(gamma - 1.0))
+}
+
+/// The constants of the Tait EOS (module doc): `eos = { model = "tait", c0, gamma, p0 }`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tait {
+    /// Reference sound speed, m/s.
+    pub c0: f64,
+    /// Tait exponent.
+    pub gamma: f64,
+    /// Background pressure, Pa.
+    pub p0: f64,
+}
+
+impl Model for Tait {
+    const NAME: &'static str = "tait";
+    const PARAMS: &'static [Param] = &[
+        required("c0", "m/s", "reference sound speed"),
+        optional("gamma", "", 7.0, "Tait exponent"),
+        optional("p0", "Pa", 0.0, "background pressure"),
+    ];
+    fn from_values(v: &[f64]) -> Self {
+        Tait {
+            c0: v[0],
+            gamma: v[1],
+            p0: v[2],
+        }
+    }
+    fn values(&self) -> Vec<f64> {
+        vec![self.c0, self.gamma, self.p0]
+    }
+    fn check(&self) -> Result<(), ParamError> {
+        let (c0, gamma) = (self.c0, self.gamma);
+        ensure(c0 > 0.0, "c0", || {
+            format!("the reference sound speed (m/s) must be > 0, got {c0:?}")
+        })?;
+        ensure(gamma > 0.0, "gamma", || {
+            format!("the Tait exponent must be > 0, got {gamma:?}")
+        })
+    }
+}
+
+impl EosModel for Tait {
+    #[inline]
+    fn pressure_and_sound_speed_sq(&self, rho0: f64, rho: f64, _e: f64) -> (f64, f64) {
+        pressure_and_sound_speed_sq(self.c0, self.gamma, self.p0, rho0, rho)
+    }
+    /// c0.
+    fn reference_sound_speed(&self, _rho0: f64) -> f64 {
+        self.c0
+    }
+    fn describe(&self) -> String {
+        let Tait { c0, gamma, p0 } = *self;
+        format!(
+            "c0 = {c0} m/s, gamma = {gamma}, p0 = {} Pa",
+            short_number(p0)
+        )
+    }
 }
 
 #[cfg(test)]

@@ -20,19 +20,21 @@
 //!   6061-T6 from G. R. Johnson and T. J. Holmquist, LA-11463-MS (1989).
 
 use super::{Failure, Material, Strength};
-use crate::eos::Eos;
+use crate::eos::{Eos, IdealGas, LinearPolynomial, MieGruneisen, Tait};
+use crate::failure::{MaxPrincipalStress, PressureCutoff};
+use crate::strength::{Elastic, ElasticPerfectlyPlastic, JohnsonCook};
 
 fn mie_gruneisen(c0: f64, s: f64, gamma0: f64) -> Eos {
-    Eos::MieGruneisen {
+    Eos::MieGruneisen(MieGruneisen {
         c0,
         s,
         gamma0,
         a: 0.0,
-    }
+    })
 }
 
 fn johnson_cook(shear_modulus: f64, a: f64, b: f64, n: f64, c: f64, m: f64, melt: f64) -> Strength {
-    Strength::JohnsonCook {
+    Strength::JohnsonCook(JohnsonCook {
         shear_modulus,
         a,
         b,
@@ -42,7 +44,7 @@ fn johnson_cook(shear_modulus: f64, a: f64, b: f64, n: f64, c: f64, m: f64, melt
         reference_strain_rate: 1.0,
         room_temperature: 293.0,
         melt_temperature: melt,
-    }
+    })
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -82,10 +84,10 @@ pub fn all() -> Vec<Material> {
             2785.0,
             Some(875.0),
             mie_gruneisen(5328.0, 1.338, 2.0),
-            Strength::ElasticPerfectlyPlastic {
+            Strength::ElasticPerfectlyPlastic(ElasticPerfectlyPlastic {
                 shear_modulus: 27.6e9,
                 yield_stress: 0.3e9,
-            },
+            }),
             Failure::None,
             0.0,
             "EOS: seed 000 Table 1 (Al 2024 shock parameters); G = 27.6 GPa, Y = 0.3 GPa as \
@@ -129,9 +131,9 @@ pub fn all() -> Vec<Material> {
             7830.0,
             Some(477.0),
             mie_gruneisen(4578.0, 1.33, 1.67),
-            Strength::Elastic {
+            Strength::Elastic(Elastic {
                 shear_modulus: 81.8e9,
-            },
+            }),
             Failure::None,
             0.0,
             "VALIDATION.md V4 flyer steel (seed 001; constants as Steinberg 4340), elastic",
@@ -141,10 +143,10 @@ pub fn all() -> Vec<Material> {
             17600.0,
             Some(134.0),
             mie_gruneisen(4030.0, 1.24, 1.54),
-            Strength::ElasticPerfectlyPlastic {
+            Strength::ElasticPerfectlyPlastic(ElasticPerfectlyPlastic {
                 shear_modulus: 140e9,
                 yield_stress: 1.8e9,
-            },
+            }),
             Failure::None,
             0.0,
             "VALIDATION.md V4 tungsten sintered alloy target (seed 001), elastic-perfectly-\
@@ -165,15 +167,15 @@ pub fn all() -> Vec<Material> {
             "water",
             1000.0,
             Some(4182.0),
-            Eos::Tait {
+            Eos::Tait(Tait {
                 c0: 1500.0,
                 gamma: 7.15,
                 p0: 0.0,
-            },
+            }),
             Strength::None,
-            Failure::PressureCutoff {
+            Failure::PressureCutoff(PressureCutoff {
                 min_pressure: -100.0,
-            },
+            }),
             1.0e-3,
             "Seed 002 (rho 1000, c 1500 m/s, viscosity 1e-3 Pa s, cavitation -100 Pa); Tait \
              exponent 7.15: Cole (1948) Underwater Explosions",
@@ -182,7 +184,7 @@ pub fn all() -> Vec<Material> {
             "air",
             1.225,
             Some(717.6),
-            Eos::IdealGas { gamma: 1.4 },
+            Eos::IdealGas(IdealGas { gamma: 1.4 }),
             Strength::None,
             Failure::None,
             1.81e-5,
@@ -193,16 +195,16 @@ pub fn all() -> Vec<Material> {
             "abs",
             1240.0,
             None,
-            Eos::LinearPolynomial {
+            Eos::LinearPolynomial(LinearPolynomial {
                 c: [0.0, ABS_BULK, 0.0, 0.0, 0.0, 0.0, 0.0],
-            },
-            Strength::ElasticPerfectlyPlastic {
+            }),
+            Strength::ElasticPerfectlyPlastic(ElasticPerfectlyPlastic {
                 shear_modulus: ABS_SHEAR,
                 yield_stress: 50e6,
-            },
-            Failure::MaxPrincipalStress {
+            }),
+            Failure::MaxPrincipalStress(MaxPrincipalStress {
                 tensile_strength: 50e6,
-            },
+            }),
             0.0,
             "Seed 002 Table 1 (rho 1240, E 3.5 GPa, G 1.287 GPa, tensile strength 50 MPa); \
              linear EOS p = K mu with K = E G/(3 (3G - E)) = 4.16 GPa; yield taken equal to \
@@ -263,12 +265,12 @@ mod tests {
         let al = lookup("al2024").unwrap();
         assert_eq!(
             al.eos,
-            Eos::MieGruneisen {
+            Eos::MieGruneisen(MieGruneisen {
                 c0: 5328.0,
                 s: 1.338,
                 gamma0: 2.0,
                 a: 0.0
-            }
+            })
         );
         assert_eq!(al.density, 2785.0);
         let abs = lookup("abs").unwrap();

@@ -5,8 +5,9 @@
 
 use super::model::*;
 use super::parse::{eos_params, failure_params, strength_params, ModelSpec};
-use super::parse::{EOS_MODELS, FAILURE_MODELS, STRENGTH_MODELS};
+use crate::eos::Eos;
 use crate::geometry::Shape;
+use crate::material::{Failure, Strength};
 use std::fmt::Write;
 
 /// Write `s` as a scenario file, every default filled in.
@@ -89,11 +90,11 @@ pub fn to_toml(s: &Scenario) -> String {
         }
         line(w, "viscosity", &num(m.viscosity));
         let (name, vals) = eos_params(&m.eos);
-        line(w, "eos", &model(EOS_MODELS, name, &vals));
+        line(w, "eos", &model(Eos::SPECS, name, &vals));
         let (name, vals) = strength_params(&m.strength);
-        line(w, "strength", &model(STRENGTH_MODELS, name, &vals));
+        line(w, "strength", &model(Strength::SPECS, name, &vals));
         let (name, vals) = failure_params(&m.failure);
-        line(w, "failure", &model(FAILURE_MODELS, name, &vals));
+        line(w, "failure", &model(Failure::SPECS, name, &vals));
     }
 
     for b in &s.bodies {
@@ -250,8 +251,8 @@ fn fields(f: &[Field]) -> String {
 fn model(specs: &[ModelSpec], name: &str, vals: &[f64]) -> String {
     let mut o = format!("{{ model = {}", string(name));
     if let Some(spec) = specs.iter().find(|s| s.name == name) {
-        for ((k, _), v) in spec.keys.iter().zip(vals) {
-            let _ = write!(o, ", {k} = {}", num(*v));
+        for (param, v) in spec.params.iter().zip(vals) {
+            let _ = write!(o, ", {} = {}", param.key, num(*v));
         }
     }
     o.push_str(" }");

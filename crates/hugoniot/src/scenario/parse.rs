@@ -1013,250 +1013,39 @@ fn nonzero(ctx: &Ctx, t: &Tab, k: &str, v: &[f64]) -> R<()> {
 // Materials
 // ---------------------------------------------------------------------------------------
 
-/// One material model: its `model` name and its keys in order, with their defaults
-/// (`None` = required).
-pub(super) struct ModelSpec {
-    pub name: &'static str,
-    pub keys: &'static [(&'static str, Option<f64>)],
-}
+/// A registered model's name and constants (the registries in `eos/mod.rs`,
+/// `strength/mod.rs` and `failure/mod.rs`).
+pub(super) use crate::material::model::ModelSpec;
 
-pub(super) const EOS_MODELS: &[ModelSpec] = &[
-    ModelSpec {
-        name: "mie_gruneisen",
-        keys: &[
-            ("c0", None),
-            ("s", None),
-            ("gamma0", None),
-            ("a", Some(0.0)),
-        ],
-    },
-    ModelSpec {
-        name: "linear_polynomial",
-        keys: &[
-            ("c0", Some(0.0)),
-            ("c1", Some(0.0)),
-            ("c2", Some(0.0)),
-            ("c3", Some(0.0)),
-            ("c4", Some(0.0)),
-            ("c5", Some(0.0)),
-            ("c6", Some(0.0)),
-        ],
-    },
-    ModelSpec {
-        name: "tait",
-        keys: &[("c0", None), ("gamma", Some(7.0)), ("p0", Some(0.0))],
-    },
-    ModelSpec {
-        name: "ideal_gas",
-        keys: &[("gamma", None)],
-    },
-    ModelSpec {
-        name: "stiffened_gas",
-        keys: &[("gamma", None), ("p_inf", None)],
-    },
-];
-
-pub(super) const STRENGTH_MODELS: &[ModelSpec] = &[
-    ModelSpec {
-        name: "none",
-        keys: &[],
-    },
-    ModelSpec {
-        name: "elastic",
-        keys: &[("shear_modulus", None)],
-    },
-    ModelSpec {
-        name: "elastic_perfectly_plastic",
-        keys: &[("shear_modulus", None), ("yield_stress", None)],
-    },
-    ModelSpec {
-        name: "johnson_cook",
-        keys: &[
-            ("shear_modulus", None),
-            ("a", None),
-            ("b", None),
-            ("n", None),
-            ("c", None),
-            ("m", None),
-            ("reference_strain_rate", Some(1.0)),
-            ("room_temperature", Some(293.0)),
-            ("melt_temperature", None),
-        ],
-    },
-    ModelSpec {
-        name: "power_law_viscoplastic",
-        keys: &[
-            ("shear_modulus", None),
-            ("sigma0", None),
-            ("eps0", None),
-            ("n", None),
-            ("m", None),
-            ("reference_strain_rate", None),
-            ("alpha", None),
-            ("reference_temperature", None),
-        ],
-    },
-];
-
-pub(super) const FAILURE_MODELS: &[ModelSpec] = &[
-    ModelSpec {
-        name: "none",
-        keys: &[],
-    },
-    ModelSpec {
-        name: "pressure_cutoff",
-        keys: &[("min_pressure", None)],
-    },
-    ModelSpec {
-        name: "max_principal_stress",
-        keys: &[("tensile_strength", None)],
-    },
-];
-
-/// An EOS as (model, constants in `EOS_MODELS` key order).
+/// A model as (model, constants in its `PARAMS` order): what a library entry gives as the
+/// base of a `[materials.X]` override, and what the echo writes.
 pub(super) fn eos_params(e: &Eos) -> (&'static str, Vec<f64>) {
-    let v = match *e {
-        Eos::MieGruneisen { c0, s, gamma0, a } => vec![c0, s, gamma0, a],
-        Eos::LinearPolynomial { c } => c.to_vec(),
-        Eos::Tait { c0, gamma, p0 } => vec![c0, gamma, p0],
-        Eos::IdealGas { gamma } => vec![gamma],
-        Eos::StiffenedGas { gamma, p_inf } => vec![gamma, p_inf],
-    };
-    (e.model_name(), v)
+    (e.model_name(), e.values())
 }
 
-fn eos_build(model: &str, v: &[f64]) -> Eos {
-    let g = |i: usize| v.get(i).copied().unwrap_or(0.0);
-    match model {
-        "mie_gruneisen" => Eos::MieGruneisen {
-            c0: g(0),
-            s: g(1),
-            gamma0: g(2),
-            a: g(3),
-        },
-        "linear_polynomial" => Eos::LinearPolynomial {
-            c: [g(0), g(1), g(2), g(3), g(4), g(5), g(6)],
-        },
-        "tait" => Eos::Tait {
-            c0: g(0),
-            gamma: g(1),
-            p0: g(2),
-        },
-        "ideal_gas" => Eos::IdealGas { gamma: g(0) },
-        _ => Eos::StiffenedGas {
-            gamma: g(0),
-            p_inf: g(1),
-        },
-    }
-}
-
-/// A strength model as (model, constants in `STRENGTH_MODELS` key order).
+/// See [`eos_params`].
 pub(super) fn strength_params(s: &Strength) -> (&'static str, Vec<f64>) {
-    let v = match *s {
-        Strength::None => vec![],
-        Strength::Elastic { shear_modulus } => vec![shear_modulus],
-        Strength::ElasticPerfectlyPlastic {
-            shear_modulus,
-            yield_stress,
-        } => vec![shear_modulus, yield_stress],
-        Strength::JohnsonCook {
-            shear_modulus,
-            a,
-            b,
-            n,
-            c,
-            m,
-            reference_strain_rate,
-            room_temperature,
-            melt_temperature,
-        } => vec![
-            shear_modulus,
-            a,
-            b,
-            n,
-            c,
-            m,
-            reference_strain_rate,
-            room_temperature,
-            melt_temperature,
-        ],
-        Strength::PowerLawViscoplastic {
-            shear_modulus,
-            sigma0,
-            eps0,
-            n,
-            m,
-            reference_strain_rate,
-            alpha,
-            reference_temperature,
-        } => vec![
-            shear_modulus,
-            sigma0,
-            eps0,
-            n,
-            m,
-            reference_strain_rate,
-            alpha,
-            reference_temperature,
-        ],
-    };
-    (s.model_name(), v)
+    (s.model_name(), s.values())
 }
 
-fn strength_build(model: &str, v: &[f64]) -> Strength {
-    let g = |i: usize| v.get(i).copied().unwrap_or(0.0);
-    match model {
-        "elastic" => Strength::Elastic {
-            shear_modulus: g(0),
-        },
-        "elastic_perfectly_plastic" => Strength::ElasticPerfectlyPlastic {
-            shear_modulus: g(0),
-            yield_stress: g(1),
-        },
-        "johnson_cook" => Strength::JohnsonCook {
-            shear_modulus: g(0),
-            a: g(1),
-            b: g(2),
-            n: g(3),
-            c: g(4),
-            m: g(5),
-            reference_strain_rate: g(6),
-            room_temperature: g(7),
-            melt_temperature: g(8),
-        },
-        "power_law_viscoplastic" => Strength::PowerLawViscoplastic {
-            shear_modulus: g(0),
-            sigma0: g(1),
-            eps0: g(2),
-            n: g(3),
-            m: g(4),
-            reference_strain_rate: g(5),
-            alpha: g(6),
-            reference_temperature: g(7),
-        },
-        _ => Strength::None,
-    }
-}
-
-/// A failure model as (model, constants in `FAILURE_MODELS` key order).
+/// See [`eos_params`].
 pub(super) fn failure_params(f: &Failure) -> (&'static str, Vec<f64>) {
-    let v = match *f {
-        Failure::None => vec![],
-        Failure::PressureCutoff { min_pressure } => vec![min_pressure],
-        Failure::MaxPrincipalStress { tensile_strength } => vec![tensile_strength],
-    };
-    (f.model_name(), v)
+    (f.model_name(), f.values())
 }
 
-fn failure_build(model: &str, v: &[f64]) -> Failure {
-    let g = |i: usize| v.get(i).copied().unwrap_or(0.0);
-    match model {
-        "pressure_cutoff" => Failure::PressureCutoff { min_pressure: g(0) },
-        "max_principal_stress" => Failure::MaxPrincipalStress {
-            tensile_strength: g(0),
-        },
-        _ => Failure::None,
-    }
+/// Builds a model from what [`read_model`] read and runs the model's checks on it; an
+/// error names the offending key of table `t`. `build` is the family's registry
+/// (`Eos::build`, ...), which knows every name `read_model` accepts.
+fn build_model<M>(
+    ctx: &Ctx,
+    t: &Tab,
+    (name, values): (&'static str, Vec<f64>),
+    build: impl Fn(&str, &[f64]) -> Option<M>,
+    check: impl Fn(&M) -> Result<(), crate::material::model::ParamError>,
+) -> R<M> {
+    let model = build(name, &values).ok_or_else(|| t.bad(ctx, "model", "unknown model"))?;
+    check(&model).map_err(|e| t.bad(ctx, e.key, e.message))?;
+    Ok(model)
 }
 
 /// Read a model table (`eos`, `strength`, `failure`): `model` first, then its keys. A
@@ -1281,13 +1070,14 @@ fn read_model(
         .find(|s| s.name == model)
         .ok_or_else(|| t.bad(ctx, "model", "unknown model"))?;
     let mut allowed: Vec<&str> = vec!["model"];
-    allowed.extend(spec.keys.iter().map(|k| k.0));
+    allowed.extend(spec.params.iter().map(|k| k.key));
     t.allow(ctx, &allowed)?;
     let base_vals = base.filter(|(m, _)| *m == spec.name).map(|(_, v)| v);
-    let mut vals = Vec::with_capacity(spec.keys.len());
-    for (i, (k, default)) in spec.keys.iter().enumerate() {
+    let mut vals = Vec::with_capacity(spec.params.len());
+    for (i, param) in spec.params.iter().enumerate() {
+        let k = param.key;
         let from_base = base_vals.as_ref().and_then(|b| b.get(i).copied());
-        let x = match t.num(ctx, k)?.or(from_base).or(*default) {
+        let x = match t.num(ctx, k)?.or(from_base).or(param.default) {
             Some(x) => x,
             None => return Err(t.missing(ctx, k, &format!("a constant of the `{model}` model"))),
         };
@@ -1352,10 +1142,8 @@ fn read_material(ctx: &mut Ctx, t: &Tab, name: &str) -> R<Material> {
     )?;
     let eos = match t.sub(ctx, "eos")? {
         Some(e) => {
-            let (m, v) = read_model(ctx, &e, EOS_MODELS, base.as_ref().map(|b| eos_params(&b.eos)))?;
-            let eos = eos_build(m, &v);
-            check_eos(ctx, &e, &eos)?;
-            eos
+            let read = read_model(ctx, &e, Eos::SPECS, base.as_ref().map(|b| eos_params(&b.eos)))?;
+            build_model(ctx, &e, read, Eos::build, Eos::check)?
         }
         None => match &base {
             Some(b) => b.eos.clone(),
@@ -1370,43 +1158,25 @@ fn read_material(ctx: &mut Ctx, t: &Tab, name: &str) -> R<Material> {
     };
     let strength = match t.sub(ctx, "strength")? {
         Some(s) => {
-            let (m, v) = read_model(
+            let read = read_model(
                 ctx,
                 &s,
-                STRENGTH_MODELS,
+                Strength::SPECS,
                 base.as_ref().map(|b| strength_params(&b.strength)),
             )?;
-            let st = strength_build(m, &v);
-            check_strength(ctx, &s, &st)?;
-            st
+            build_model(ctx, &s, read, Strength::build, Strength::check)?
         }
         None => base.as_ref().map_or(Strength::None, |b| b.strength.clone()),
     };
     let failure = match t.sub(ctx, "failure")? {
         Some(f) => {
-            let (m, v) = read_model(
+            let read = read_model(
                 ctx,
                 &f,
-                FAILURE_MODELS,
+                Failure::SPECS,
                 base.as_ref().map(|b| failure_params(&b.failure)),
             )?;
-            let fl = failure_build(m, &v);
-            match fl {
-                Failure::PressureCutoff { min_pressure } => f.check(
-                    ctx,
-                    "min_pressure",
-                    min_pressure <= 0.0,
-                    format!("must be negative or zero (Pa), got {min_pressure:?}"),
-                )?,
-                Failure::MaxPrincipalStress { tensile_strength } => f.check(
-                    ctx,
-                    "tensile_strength",
-                    tensile_strength > 0.0,
-                    format!("must be > 0 (Pa), got {tensile_strength:?}"),
-                )?,
-                Failure::None => {}
-            }
-            fl
+            build_model(ctx, &f, read, Failure::build, Failure::check)?
         }
         None => base.as_ref().map_or(Failure::None, |b| b.failure.clone()),
     };
@@ -1420,100 +1190,6 @@ fn read_material(ctx: &mut Ctx, t: &Tab, name: &str) -> R<Material> {
         viscosity,
         source: base.map(|b| b.source).unwrap_or_default(),
     })
-}
-
-fn check_eos(ctx: &Ctx, t: &Tab, e: &Eos) -> R<()> {
-    let pos = |k: &str, x: f64, what: &str| {
-        t.check(ctx, k, x > 0.0, format!("{what} must be > 0, got {x:?}"))
-    };
-    let gas = |k: &str, x: f64| {
-        t.check(
-            ctx,
-            k,
-            x > 1.0,
-            format!("the ratio of specific heats must be > 1, got {x:?}"),
-        )
-    };
-    match *e {
-        Eos::MieGruneisen { c0, s, .. } => {
-            pos("c0", c0, "the bulk sound speed (m/s)")?;
-            t.check(
-                ctx,
-                "s",
-                s >= 0.0,
-                format!("the Us-up slope must be >= 0, got {s:?}"),
-            )
-        }
-        Eos::LinearPolynomial { .. } => Ok(()),
-        Eos::Tait { c0, gamma, .. } => {
-            pos("c0", c0, "the reference sound speed (m/s)")?;
-            pos("gamma", gamma, "the Tait exponent")
-        }
-        Eos::IdealGas { gamma } => gas("gamma", gamma),
-        Eos::StiffenedGas { gamma, p_inf } => {
-            gas("gamma", gamma)?;
-            t.check(
-                ctx,
-                "p_inf",
-                p_inf >= 0.0,
-                format!("must be >= 0 (Pa), got {p_inf:?}"),
-            )
-        }
-    }
-}
-
-fn check_strength(ctx: &Ctx, t: &Tab, s: &Strength) -> R<()> {
-    if *s == Strength::None {
-        return Ok(());
-    }
-    let g = s.shear_modulus();
-    t.check(
-        ctx,
-        "shear_modulus",
-        g > 0.0,
-        format!("must be > 0 (Pa), got {g:?}"),
-    )?;
-    let nonneg = |k: &str, x: f64| t.check(ctx, k, x >= 0.0, format!("must be >= 0, got {x:?}"));
-    let pos = |k: &str, x: f64| t.check(ctx, k, x > 0.0, format!("must be > 0, got {x:?}"));
-    match *s {
-        Strength::ElasticPerfectlyPlastic { yield_stress, .. } => {
-            nonneg("yield_stress", yield_stress)
-        }
-        Strength::JohnsonCook {
-            a,
-            b,
-            reference_strain_rate,
-            room_temperature,
-            melt_temperature,
-            ..
-        } => {
-            nonneg("a", a)?;
-            nonneg("b", b)?;
-            pos("reference_strain_rate", reference_strain_rate)?;
-            pos("room_temperature", room_temperature)?;
-            t.check(
-                ctx,
-                "melt_temperature",
-                melt_temperature > room_temperature,
-                format!(
-                    "must exceed room_temperature ({room_temperature:?} K), got {melt_temperature:?}"
-                ),
-            )
-        }
-        Strength::PowerLawViscoplastic {
-            sigma0,
-            eps0,
-            reference_strain_rate,
-            reference_temperature,
-            ..
-        } => {
-            nonneg("sigma0", sigma0)?;
-            pos("eps0", eps0)?;
-            pos("reference_strain_rate", reference_strain_rate)?;
-            pos("reference_temperature", reference_temperature)
-        }
-        _ => Ok(()),
-    }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -2020,21 +1696,21 @@ mod tests {
         };
         assert_eq!(
             mat("{ model = \"tait\", c0 = 1500 }"),
-            Eos::Tait {
+            Eos::Tait(crate::eos::Tait {
                 c0: 1500.0,
                 gamma: 7.0,
                 p0: 0.0
-            }
+            })
         );
         assert_eq!(
             mat("{ model = \"linear_polynomial\", c1 = 2e9 }"),
-            Eos::LinearPolynomial {
+            Eos::LinearPolynomial(crate::eos::LinearPolynomial {
                 c: [0.0, 2e9, 0.0, 0.0, 0.0, 0.0, 0.0]
-            }
+            })
         );
         assert_eq!(
             mat("{ model = \"ideal_gas\", gamma = 1.4 }"),
-            Eos::IdealGas { gamma: 1.4 }
+            Eos::IdealGas(crate::eos::IdealGas { gamma: 1.4 })
         );
     }
 
@@ -2046,11 +1722,11 @@ mod tests {
              c = 0.01, m = 1, melt_temperature = 1000 }}\n{BODY}"
         ));
         match s.materials[0].strength {
-            Strength::JohnsonCook {
+            Strength::JohnsonCook(crate::strength::JohnsonCook {
                 reference_strain_rate,
                 room_temperature,
                 ..
-            } => assert_eq!((reference_strain_rate, room_temperature), (1.0, 293.0)),
+            }) => assert_eq!((reference_strain_rate, room_temperature), (1.0, 293.0)),
             ref other => panic!("{other:?}"),
         }
     }
@@ -2128,10 +1804,10 @@ mod tests {
         }
         let names = |specs: &[ModelSpec]| specs.iter().map(|s| s.name).collect::<Vec<_>>();
         // Every strength and failure model runs now.
-        for m in names(STRENGTH_MODELS) {
+        for m in names(Strength::SPECS) {
             assert!(!UNSUPPORTED.contains(&format!("strength.{m}").as_str()));
         }
-        for m in names(FAILURE_MODELS) {
+        for m in names(Failure::SPECS) {
             assert!(!UNSUPPORTED.contains(&format!("failure.{m}").as_str()));
         }
     }

@@ -4,8 +4,10 @@
 //! deviatoric (traceless, symmetric) part, stored as [xx, yy, zz, xy, yz, zx] like
 //! `Particles::stress_dev`. Units SI: Pa, 1/s, s, K, kg/m^3, J/(kg K).
 //!
-//! [`update`] is the hook a time step calls for one particle:
-//! 1. Jaumann update of S with the velocity gradient ([`jaumann`]);
+//! [`update`] is the hook a time step calls for one particle, with a [`StrengthContext`]
+//! (density, reference density, pressure, specific energy, velocity gradient, dt):
+//! 1. Jaumann update of S with the velocity gradient and the shear modulus at the state
+//!    ([`jaumann`]);
 //! 2. the model's plastic correction: von Mises radial return to Y for
 //!    elastic-perfectly-plastic and Johnson-Cook ([`radial_return`], [`johnson_cook`]), the
 //!    implicit viscoplastic return for the power-law model ([`power_law_viscoplastic`]);
@@ -15,13 +17,175 @@
 //! dimension zero: 1D gives uniaxial strain, 2D plane strain.
 
 pub mod jaumann;
-pub mod johnson_cook;
-pub mod power_law_viscoplastic;
 pub mod radial_return;
 
-use crate::material::Strength;
-use johnson_cook::johnson_cook_yield;
-use power_law_viscoplastic::PowerLaw;
+use crate::material::model::{ensure, Model, ParamError};
+
+/// What a constitutive model is given for one particle over one step (SI units).
+/// The temperature is the state's ([`StrengthState::temperature`], the body's initial
+/// temperature plus plastic-work heating), which the hook also receives.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StrengthContext {
+    /// Density rho, kg/m^3.
+    pub density: f64,
+    /// Reference density rho0 of the material, kg/m^3.
+    pub reference_density: f64,
+    /// Pressure p (compression positive), Pa.
+    pub pressure: f64,
+    /// Specific internal energy e, J/kg.
+    pub specific_energy: f64,
+    /// Specific heat at constant volume, J/(kg K); without it the temperature stays.
+    pub specific_heat: Option<f64>,
+    /// Velocity gradient `grad_v[a][b] = d v^a / d x^b`, 1/s (rows and columns beyond the
+    /// dimension zero).
+    pub grad_v: [[f64; 3]; 3],
+    /// Time step, s.
+    pub dt: f64,
+}
+
+impl StrengthContext {
+    /// A particle at its reference density and zero pressure and energy (tests, tables).
+    pub fn at_rest(
+        specific_heat: Option<f64>,
+        density: f64,
+        grad_v: &[[f64; 3]; 3],
+        dt: f64,
+    ) -> Self {
+        StrengthContext {
+            density,
+            reference_density: density,
+            pressure: 0.0,
+            specific_energy: 0.0,
+            specific_heat,
+            grad_v: *grad_v,
+            dt,
+        }
+    }
+}
+
+/// A deviatoric strength model (PHYSICS.md section 6). The hook [`update`] calls, per
+/// particle: the shear modulus at the state, the Jaumann step with it, then the model's
+/// plastic correction of the trial stress.
+pub trait StrengthModel: Model {
+    /// The shear modulus at the reference state, Pa (the constants' G).
+    fn shear_modulus(&self) -> f64;
+    /// The shear modulus at the particle's state (reference density and density in
+    /// kg/m^3, pressure in Pa, temperature in K), Pa: the Jaumann step and the
+    /// longitudinal signal speed use it. The reference G unless the model says otherwise.
+    #[inline]
+    fn shear_modulus_at(
+        &self,
+        _reference_density: f64,
+        _density: f64,
+        _pressure: f64,
+        _temperature: f64,
+    ) -> f64 {
+        self.shear_modulus()
+    }
+    /// The current yield (flow) stress, Pa.
+    fn yield_stress(&self, state: &StrengthState, ctx: &StrengthContext) -> f64;
+    /// Returns the trial deviator `s` (after the Jaumann step with shear modulus `g`) to
+    /// the model's flow surface: `Some((plastic strain increment, flow stress))`, or `None`
+    /// for a model that never flows (then no plastic state is updated).
+    fn plastic_correction(
+        &self,
+        s: &mut [f64; 6],
+        g: f64,
+        state: &StrengthState,
+        ctx: &StrengthContext,
+    ) -> Option<(f64, f64)>;
+    /// The constants as text, for `hugoniot materials`.
+    fn describe(&self) -> String;
+}
+
+/// The strength registry: one line per model, `Variant => file::Struct` (the file is
+/// `strength/file.rs`, the struct its constants, implementing [`Model`] and
+/// [`StrengthModel`]). `none` (hydrodynamic) is built in.
+macro_rules! strength_registry {
+    ($( $Variant:ident => $module:ident :: $Model:ident ),* $(,)?) => {
+        crate::model_enum! {
+            /// Deviatoric strength model (PHYSICS.md section 6, SCENARIO.md
+            /// `strength.model`); `None`: hydrodynamic, the deviatoric stress stays zero.
+            enum Strength { @none None, $( $Variant => $module :: $Model ),* }
+        }
+
+        impl Strength {
+            /// Shear modulus at the reference state, Pa (0 for `None`).
+            pub fn shear_modulus(&self) -> f64 {
+                match self {
+                    Strength::None => 0.0,
+                    $( Strength::$Variant(m) => m.shear_modulus(), )*
+                }
+            }
+            /// Shear modulus at the particle's state, Pa (0 for `None`; see
+            /// [`StrengthModel::shear_modulus_at`]).
+            #[inline]
+            pub fn shear_modulus_at(
+                &self,
+                reference_density: f64,
+                density: f64,
+                pressure: f64,
+                temperature: f64,
+            ) -> f64 {
+                match self {
+                    Strength::None => 0.0,
+                    $( Strength::$Variant(m) => {
+                        m.shear_modulus_at(reference_density, density, pressure, temperature)
+                    } )*
+                }
+            }
+            /// Current yield (flow) stress, Pa (0 for `None`).
+            pub fn yield_stress(&self, state: &StrengthState, ctx: &StrengthContext) -> f64 {
+                match self {
+                    Strength::None => 0.0,
+                    $( Strength::$Variant(m) => m.yield_stress(state, ctx), )*
+                }
+            }
+            #[inline(always)]
+            fn plastic_correction(
+                &self,
+                s: &mut [f64; 6],
+                g: f64,
+                state: &StrengthState,
+                ctx: &StrengthContext,
+            ) -> Option<(f64, f64)> {
+                match self {
+                    Strength::None => None,
+                    $( Strength::$Variant(m) => m.plastic_correction(s, g, state, ctx), )*
+                }
+            }
+            /// The constants as text (empty for `None`).
+            pub fn describe(&self) -> String {
+                match self {
+                    Strength::None => String::new(),
+                    $( Strength::$Variant(m) => m.describe(), )*
+                }
+            }
+        }
+    };
+}
+
+strength_registry! {
+    Elastic => elastic::Elastic,
+    ElasticPerfectlyPlastic => elastic_perfectly_plastic::ElasticPerfectlyPlastic,
+    JohnsonCook => johnson_cook::JohnsonCook,
+    PowerLawViscoplastic => power_law_viscoplastic::PowerLaw,
+}
+
+/// The checks the strength models share: a key that must be > 0 or >= 0.
+pub(crate) fn positive(key: &'static str, x: f64) -> Result<(), ParamError> {
+    ensure(x > 0.0, key, || format!("must be > 0, got {x:?}"))
+}
+
+/// See [`positive`].
+pub(crate) fn nonnegative(key: &'static str, x: f64) -> Result<(), ParamError> {
+    ensure(x >= 0.0, key, || format!("must be >= 0, got {x:?}"))
+}
+
+/// The shear modulus every strength model has: > 0, Pa.
+pub(crate) fn check_shear_modulus(key: &'static str, g: f64) -> Result<(), ParamError> {
+    ensure(g > 0.0, key, || format!("must be > 0 (Pa), got {g:?}"))
+}
 
 /// Strain rate edot = (L + L^T)/2 and spin omega = (L - L^T)/2 of a velocity gradient L, 1/s.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -77,78 +241,28 @@ pub fn von_mises(s: &[f64; 6]) -> f64 {
     crate::particles::von_mises(s)
 }
 
-/// Shear modulus G, Pa (0 for `None`).
+/// Shear modulus G at the reference state, Pa (0 for `None`).
 pub fn shear_modulus(model: &Strength) -> f64 {
     model.shear_modulus()
 }
 
-fn power_law(model: &Strength) -> Option<PowerLaw> {
-    match *model {
-        Strength::PowerLawViscoplastic {
-            shear_modulus,
-            sigma0,
-            eps0,
-            n,
-            m,
-            reference_strain_rate,
-            alpha,
-            reference_temperature,
-        } => Some(PowerLaw {
-            shear_modulus,
-            sigma0,
-            eps0,
-            n,
-            m,
-            reference_strain_rate,
-            alpha,
-            reference_temperature,
-        }),
-        _ => None,
-    }
-}
-
-/// Current yield (flow) stress, Pa: 0 for `None`, infinity for `Elastic`, Y for
-/// elastic-perfectly-plastic, the Johnson-Cook Y at the state's plastic strain, plastic
+/// Current yield (flow) stress, Pa, of a particle at rest (reference density, zero
+/// pressure; see [`StrengthContext::at_rest`]): 0 for `None`, infinity for `Elastic`, Y
+/// for elastic-perfectly-plastic, the Johnson-Cook Y at the state's plastic strain, plastic
 /// strain rate and temperature, and for the power-law model the reference flow stress
 /// g(eps_p, T) of seed 001 eq. 2 (the rate-independent limit m -> 0; the actual flow stress
 /// at rate epsdot_p is g (epsdot_p/epsdot0)^m).
 pub fn yield_stress(model: &Strength, state: &StrengthState) -> f64 {
-    match *model {
-        Strength::None => 0.0,
-        Strength::Elastic { .. } => f64::INFINITY,
-        Strength::ElasticPerfectlyPlastic { yield_stress, .. } => yield_stress,
-        Strength::JohnsonCook {
-            a,
-            b,
-            n,
-            c,
-            m,
-            reference_strain_rate,
-            room_temperature,
-            melt_temperature,
-            ..
-        } => johnson_cook_yield(
-            a,
-            b,
-            n,
-            c,
-            m,
-            reference_strain_rate,
-            room_temperature,
-            melt_temperature,
-            state.plastic_strain,
-            state.plastic_strain_rate,
-            state.temperature,
-        ),
-        Strength::PowerLawViscoplastic { .. } => power_law(model)
-            .unwrap()
-            .g(state.plastic_strain, state.temperature),
-    }
+    model.yield_stress(
+        state,
+        &StrengthContext::at_rest(None, 1.0, &[[0.0; 3]; 3], 0.0),
+    )
 }
 
-/// Advances one particle's strength state over `dt` (s) with velocity gradient `grad_v`
-/// (1/s), density `density` (kg/m^3) and specific heat `specific_heat` (J/(kg K); without it
-/// the temperature is left unchanged).
+/// Advances one particle's strength state over `ctx.dt` (s) with the velocity gradient
+/// `ctx.grad_v` (1/s), at density `ctx.density` (kg/m^3) and pressure `ctx.pressure` (Pa),
+/// with specific heat `ctx.specific_heat` (J/(kg K); without it the temperature is left
+/// unchanged).
 ///
 /// Johnson-Cook uses the plastic strain rate of the previous step in its rate term (explicit
 /// lag); the power-law model is integrated implicitly. `plastic_strain_rate` is set to the
@@ -159,55 +273,33 @@ pub fn yield_stress(model: &Strength, state: &StrengthState) -> f64 {
 /// in memory; the caller stored its copy in 16-byte pieces and the update loaded it in
 /// pieces that straddled them, and each such load waited for the stores to retire. That
 /// was a fifth of the update on the 1D plate; the constitutive stage there went from 36%
-/// to 29% of the step.) Johnson-Cook's yield stress reads a copy of the state of its own.
+/// to 29% of the step.) The plastic correction reads a copy of the state of its own.
 #[inline(always)]
-pub fn update(
-    model: &Strength,
-    specific_heat: Option<f64>,
-    density: f64,
-    grad_v: &[[f64; 3]; 3],
-    dt: f64,
-    state: &mut StrengthState,
-) {
+pub fn update(model: &Strength, ctx: &StrengthContext, state: &mut StrengthState) {
     if matches!(model, Strength::None) {
         state.stress_dev = [0.0; 6];
         state.plastic_strain_rate = 0.0;
         return;
     }
-    let g = shear_modulus(model);
+    let dt = ctx.dt;
+    let g = model.shear_modulus_at(
+        ctx.reference_density,
+        ctx.density,
+        ctx.pressure,
+        state.temperature,
+    );
     let mut s = state.stress_dev;
-    jaumann::jaumann_step(g, grad_v, dt, &mut s);
-    let (deps, flow) = match *model {
-        Strength::None | Strength::Elastic { .. } => {
-            state.stress_dev = s;
-            return;
-        }
-        Strength::ElasticPerfectlyPlastic { yield_stress, .. } => (
-            radial_return::radial_return(&mut s, yield_stress, g),
-            yield_stress,
-        ),
-        Strength::JohnsonCook { .. } => {
-            let copy = *state;
-            let y = yield_stress(model, &copy);
-            (radial_return::radial_return(&mut s, y, g), y)
-        }
-        Strength::PowerLawViscoplastic { .. } => {
-            let p = power_law(model).unwrap();
-            let trial = von_mises(&s);
-            let r = p.solve(trial, state.plastic_strain, state.temperature, dt);
-            if r.deps > 0.0 && trial > 0.0 {
-                let f = r.sigma / trial;
-                for v in s.iter_mut() {
-                    *v *= f;
-                }
-            }
-            (r.deps, r.sigma)
-        }
+    jaumann::jaumann_step(g, &ctx.grad_v, dt, &mut s);
+    let copy = *state;
+    let Some((deps, flow)) = model.plastic_correction(&mut s, g, &copy, ctx) else {
+        state.stress_dev = s;
+        return;
     };
     state.stress_dev = s;
     state.plastic_strain += deps;
     state.plastic_strain_rate = if dt > 0.0 { deps / dt } else { 0.0 };
-    if let Some(cv) = specific_heat {
+    if let Some(cv) = ctx.specific_heat {
+        let density = ctx.density;
         if cv > 0.0 && density > 0.0 {
             state.temperature += flow.max(0.0) * deps / (density * cv);
         }
@@ -237,13 +329,21 @@ mod tests {
         grad_v[0][0] = -1e5;
         grad_v[0][1] = 3e4;
         let mut st = StrengthState::default();
-        update(&Strength::None, Some(1.0), 1.0, &grad_v, 1e-6, &mut st);
+        update(
+            &Strength::None,
+            &StrengthContext::at_rest(Some(1.0), 1.0, &grad_v, 1e-6),
+            &mut st,
+        );
         assert_eq!(st.stress_dev, [0.0; 6]);
-        let el = Strength::Elastic {
+        let el = Strength::Elastic(Elastic {
             shear_modulus: 1e10,
-        };
+        });
         for _ in 0..100 {
-            update(&el, Some(1.0), 1.0, &grad_v, 1e-6, &mut st);
+            update(
+                &el,
+                &StrengthContext::at_rest(Some(1.0), 1.0, &grad_v, 1e-6),
+                &mut st,
+            );
         }
         assert!(von_mises(&st.stress_dev) > 1e10);
         assert_eq!(st.plastic_strain, 0.0);

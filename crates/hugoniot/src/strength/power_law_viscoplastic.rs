@@ -16,7 +16,15 @@
 //! S is then scaled by (sigma_trial - 3G deps)/sigma_trial.
 //! Units: sigma0, G in Pa; epsdot0 in 1/s; alpha in 1/K; T, T0 in K; eps0, n, m dimensionless.
 
-/// Parameters of the power-law viscoplastic model (seed 001 eq. 2).
+use super::{
+    check_shear_modulus, nonnegative, positive, von_mises, StrengthContext, StrengthModel,
+    StrengthState,
+};
+use crate::material::model::{required, Model, Param, ParamError};
+
+/// Parameters of the power-law viscoplastic model (seed 001 eq. 2):
+/// `strength = { model = "power_law_viscoplastic", shear_modulus, sigma0, eps0, n, m,
+/// reference_strain_rate, alpha, reference_temperature }`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PowerLaw {
     pub shear_modulus: f64,
@@ -27,6 +35,99 @@ pub struct PowerLaw {
     pub reference_strain_rate: f64,
     pub alpha: f64,
     pub reference_temperature: f64,
+}
+
+impl Model for PowerLaw {
+    const NAME: &'static str = "power_law_viscoplastic";
+    const PARAMS: &'static [Param] = &[
+        required("shear_modulus", "Pa", "shear modulus G"),
+        required("sigma0", "Pa", "reference flow stress sigma0"),
+        required("eps0", "", "reference plastic strain eps0"),
+        required("n", "", "hardening exponent n"),
+        required("m", "", "rate-sensitivity exponent m"),
+        required("reference_strain_rate", "1/s", "reference plastic strain rate epsdot0"),
+        required("alpha", "1/K", "thermal-softening coefficient alpha"),
+        required("reference_temperature", "K", "reference temperature T0"),
+    ];
+    fn from_values(v: &[f64]) -> Self {
+        PowerLaw {
+            shear_modulus: v[0],
+            sigma0: v[1],
+            eps0: v[2],
+            n: v[3],
+            m: v[4],
+            reference_strain_rate: v[5],
+            alpha: v[6],
+            reference_temperature: v[7],
+        }
+    }
+    fn values(&self) -> Vec<f64> {
+        vec![
+            self.shear_modulus,
+            self.sigma0,
+            self.eps0,
+            self.n,
+            self.m,
+            self.reference_strain_rate,
+            self.alpha,
+            self.reference_temperature,
+        ]
+    }
+    fn check(&self) -> Result<(), ParamError> {
+        check_shear_modulus("shear_modulus", self.shear_modulus)?;
+        nonnegative("sigma0", self.sigma0)?;
+        positive("eps0", self.eps0)?;
+        positive("reference_strain_rate", self.reference_strain_rate)?;
+        positive("reference_temperature", self.reference_temperature)
+    }
+}
+
+impl StrengthModel for PowerLaw {
+    fn shear_modulus(&self) -> f64 {
+        self.shear_modulus
+    }
+    /// The reference flow stress g(eps_p, T) (the rate-independent limit).
+    fn yield_stress(&self, state: &StrengthState, _ctx: &StrengthContext) -> f64 {
+        self.g(state.plastic_strain, state.temperature)
+    }
+    /// The implicit viscoplastic return (module doc).
+    #[inline]
+    fn plastic_correction(
+        &self,
+        s: &mut [f64; 6],
+        _g: f64,
+        state: &StrengthState,
+        ctx: &StrengthContext,
+    ) -> Option<(f64, f64)> {
+        let trial = von_mises(s);
+        let r = self.solve(trial, state.plastic_strain, state.temperature, ctx.dt);
+        if r.deps > 0.0 && trial > 0.0 {
+            let f = r.sigma / trial;
+            for v in s.iter_mut() {
+                *v *= f;
+            }
+        }
+        Some((r.deps, r.sigma))
+    }
+    fn describe(&self) -> String {
+        let PowerLaw {
+            shear_modulus,
+            sigma0,
+            eps0,
+            n,
+            m,
+            reference_strain_rate,
+            alpha,
+            reference_temperature,
+        } = *self;
+        format!(
+            "G = {} GPa, sigma0 = {} MPa, eps0 = {eps0}, n = {n}, \
+             m = {m}, eps_dot0 = {reference_strain_rate} 1/s, alpha = {alpha} 1/K, \
+             T_ref = {reference_temperature} K",
+            shear_modulus / 1e9,
+            sigma0 / 1e6
+        )
+    }
 }
 
 /// Result of the implicit plastic solve.
@@ -153,7 +254,7 @@ impl PowerLaw {
 
 #[cfg(test)]
 mod tests {
-    use super::super::{update, von_mises, StrengthState};
+    use super::super::{update, von_mises, StrengthContext, StrengthState};
     use super::*;
     use crate::material::Strength;
 
@@ -171,16 +272,7 @@ mod tests {
     }
 
     fn strength(p: &PowerLaw) -> Strength {
-        Strength::PowerLawViscoplastic {
-            shear_modulus: p.shear_modulus,
-            sigma0: p.sigma0,
-            eps0: p.eps0,
-            n: p.n,
-            m: p.m,
-            reference_strain_rate: p.reference_strain_rate,
-            alpha: p.alpha,
-            reference_temperature: p.reference_temperature,
-        }
+        Strength::PowerLawViscoplastic(*p)
     }
 
     /// Steady uniaxial-strain flow at total rate edot: returns the final von Mises stress.
@@ -193,7 +285,11 @@ mod tests {
         };
         let dt = 1e-8;
         for _ in 0..2000 {
-            update(&strength(p), None, 7800.0, &grad_v, dt, &mut st);
+            update(
+                &strength(p),
+                &StrengthContext::at_rest(None, 7800.0, &grad_v, dt),
+                &mut st,
+            );
         }
         (von_mises(&st.stress_dev), st)
     }

@@ -52,10 +52,12 @@ mod tests {
     fn perfectly_plastic_uniaxial_strain() {
         let g = 4.0e10;
         let y = 1.0e9;
-        let model = Strength::ElasticPerfectlyPlastic {
-            shear_modulus: g,
-            yield_stress: y,
-        };
+        let model = Strength::ElasticPerfectlyPlastic(
+            super::super::elastic_perfectly_plastic::ElasticPerfectlyPlastic {
+                shear_modulus: g,
+                yield_stress: y,
+            },
+        );
         let edot = 1.0e5;
         let dt = 1.0e-9;
         let rho = 7800.0;
@@ -71,7 +73,11 @@ mod tests {
         let steps = 1000;
         let mut eps_at_yield_state = None;
         for i in 0..steps {
-            update(&model, Some(cv), rho, &grad_v, dt, &mut st);
+            update(
+                &model,
+                &super::super::StrengthContext::at_rest(Some(cv), rho, &grad_v, dt),
+                &mut st,
+            );
             let eps = edot * dt * (i + 1) as f64;
             if eps > eps_y + 1e-12 {
                 let seq = von_mises(&st.stress_dev);

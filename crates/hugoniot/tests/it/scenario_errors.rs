@@ -97,12 +97,12 @@ fn plate_impact_parses_with_defaults() {
     assert_eq!(m.density, 2785.0);
     assert_eq!(
         m.eos,
-        Eos::MieGruneisen {
+        Eos::MieGruneisen(hugoniot::eos::MieGruneisen {
             c0: 5328.0,
             s: 1.338,
             gamma0: 2.0,
             a: 0.0
-        }
+        })
     );
     assert_eq!(m.strength, Strength::None);
     assert_eq!(m.failure, Failure::None);
@@ -358,10 +358,10 @@ fn strength_is_parsed_and_validated_in_full() {
     let l = scenario::parse(&text, None).unwrap();
     assert_eq!(
         l.scenario.materials[0].strength,
-        Strength::ElasticPerfectlyPlastic {
+        Strength::ElasticPerfectlyPlastic(hugoniot::strength::ElasticPerfectlyPlastic {
             shear_modulus: 27.6e9,
             yield_stress: 0.3e9
-        }
+        })
     );
     // A missing constant is an error at its key.
     let text = text.replace(", yield_stress = 0.3e9", "");

@@ -45,12 +45,12 @@ spacing = {dx:e}
     let u = 0.5 * v;
     let us = hug.shock_speed(u);
     let rho_s = hug.density(u);
-    let eos = Eos::MieGruneisen {
+    let eos = Eos::MieGruneisen(hugoniot::eos::MieGruneisen {
         c0,
         s,
         gamma0,
         a: 0.0,
-    };
+    });
     let c_s = eos
         .evaluate(rho0, rho_s, hug.energy(u))
         .sound_speed_sq
