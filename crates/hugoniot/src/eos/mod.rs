@@ -95,6 +95,7 @@ eos_registry! {
     Tait => tait::Tait,
     IdealGas => ideal_gas::IdealGas,
     StiffenedGas => stiffened_gas::StiffenedGas,
+    Tillotson => tillotson::Tillotson,
 }
 
 /// Pressure and squared sound speed returned by [`Eos::evaluate`].

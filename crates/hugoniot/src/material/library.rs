@@ -15,12 +15,15 @@
 //!   seed 002 (ABS, water), seed 003 (gelatine: Allaeys et al., citing their ref. 31).
 //! - D. J. Steinberg, "Equation of state and strength properties of selected materials",
 //!   LLNL report UCRL-MA-106439 (1991, rev. 1996): c0, s, gamma0, G0 of the metals.
+//! - J. H. Tillotson, "Metallic equations of state for hypervelocity impact", General
+//!   Atomic GA-3216 (1962), as tabulated by H. J. Melosh, "Impact Cratering" (1989), Table
+//!   AII.3: the Tillotson constants of aluminium and granite.
 //! - G. R. Johnson and W. H. Cook, 7th Int. Symp. Ballistics (1983) 541-547, and
 //!   Eng. Fract. Mech. 21 (1985) 31-48: Johnson-Cook constants of OFHC copper and 4340 steel;
 //!   6061-T6 from G. R. Johnson and T. J. Holmquist, LA-11463-MS (1989).
 
 use super::{Failure, Material, Strength};
-use crate::eos::{Eos, IdealGas, LinearPolynomial, MieGruneisen, Tait};
+use crate::eos::{Eos, IdealGas, LinearPolynomial, MieGruneisen, Tait, Tillotson};
 use crate::failure::{MaxPrincipalStress, PressureCutoff};
 use crate::strength::{Elastic, ElasticPerfectlyPlastic, JohnsonCook};
 
@@ -210,6 +213,48 @@ pub fn all() -> Vec<Material> {
              linear EOS p = K mu with K = E G/(3 (3G - E)) = 4.16 GPa; yield taken equal to \
              the tensile strength",
         ),
+        material(
+            "aluminium_tillotson",
+            2700.0,
+            None,
+            Eos::Tillotson(Tillotson {
+                a: 0.5,
+                b: 1.63,
+                big_a: 75.2e9,
+                big_b: 65.0e9,
+                alpha: 5.0,
+                beta: 5.0,
+                e0: 5.0e6,
+                e_iv: 3.0e6,
+                e_cv: 13.9e6,
+            }),
+            Strength::None,
+            Failure::None,
+            0.0,
+            "Tillotson EOS: Tillotson (1962) GA-3216, as tabulated by Melosh (1989) Impact \
+             Cratering, Table AII.3 (aluminium); hydrodynamic (the source gives no strength)",
+        ),
+        material(
+            "granite_tillotson",
+            2680.0,
+            None,
+            Eos::Tillotson(Tillotson {
+                a: 0.5,
+                b: 1.3,
+                big_a: 18.0e9,
+                big_b: 18.0e9,
+                alpha: 5.0,
+                beta: 5.0,
+                e0: 16.0e6,
+                e_iv: 3.5e6,
+                e_cv: 18.0e6,
+            }),
+            Strength::None,
+            Failure::None,
+            0.0,
+            "Tillotson EOS: Melosh (1989) Impact Cratering, Table AII.3 (granite, after \
+             Tillotson 1962); hydrodynamic (the source gives no strength)",
+        ),
     ]
 }
 
@@ -235,7 +280,7 @@ mod tests {
     #[test]
     fn entries_are_sane_and_unique() {
         let all = all();
-        assert_eq!(all.len(), 10);
+        assert_eq!(all.len(), 12);
         let names: HashSet<_> = all.iter().map(|m| m.name.as_str()).collect();
         assert_eq!(names.len(), all.len());
         for m in &all {

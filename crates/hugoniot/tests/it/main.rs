@@ -20,6 +20,7 @@ mod scenario_roundtrip;
 mod spall_1d;
 mod sph_options;
 mod strength_1d;
+mod tillotson_1d;
 mod vector_paths;
 mod vtk_reader;
 mod walls;
