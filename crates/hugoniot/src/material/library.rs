@@ -15,24 +15,29 @@
 //!   seed 002 (ABS, water), seed 003 (gelatine: Allaeys et al., citing their ref. 31).
 //! - D. J. Steinberg, "Equation of state and strength properties of selected materials",
 //!   LLNL report UCRL-MA-106439 (1991, rev. 1996): c0, s, gamma0, G0 of the metals.
+//! - J. H. Tillotson, "Metallic equations of state for hypervelocity impact", General
+//!   Atomic GA-3216 (1962), as tabulated by H. J. Melosh, "Impact Cratering" (1989), Table
+//!   AII.3: the Tillotson constants of aluminium and granite.
 //! - G. R. Johnson and W. H. Cook, 7th Int. Symp. Ballistics (1983) 541-547, and
 //!   Eng. Fract. Mech. 21 (1985) 31-48: Johnson-Cook constants of OFHC copper and 4340 steel;
 //!   6061-T6 from G. R. Johnson and T. J. Holmquist, LA-11463-MS (1989).
 
 use super::{Failure, Material, Strength};
-use crate::eos::Eos;
+use crate::eos::{Eos, IdealGas, LinearPolynomial, MieGruneisen, Tait, Tillotson};
+use crate::failure::{MaxPrincipalStress, PressureCutoff};
+use crate::strength::{Elastic, ElasticPerfectlyPlastic, JohnsonCook};
 
 fn mie_gruneisen(c0: f64, s: f64, gamma0: f64) -> Eos {
-    Eos::MieGruneisen {
+    Eos::MieGruneisen(MieGruneisen {
         c0,
         s,
         gamma0,
         a: 0.0,
-    }
+    })
 }
 
 fn johnson_cook(shear_modulus: f64, a: f64, b: f64, n: f64, c: f64, m: f64, melt: f64) -> Strength {
-    Strength::JohnsonCook {
+    Strength::JohnsonCook(JohnsonCook {
         shear_modulus,
         a,
         b,
@@ -42,7 +47,7 @@ fn johnson_cook(shear_modulus: f64, a: f64, b: f64, n: f64, c: f64, m: f64, melt
         reference_strain_rate: 1.0,
         room_temperature: 293.0,
         melt_temperature: melt,
-    }
+    })
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -82,10 +87,10 @@ pub fn all() -> Vec<Material> {
             2785.0,
             Some(875.0),
             mie_gruneisen(5328.0, 1.338, 2.0),
-            Strength::ElasticPerfectlyPlastic {
+            Strength::ElasticPerfectlyPlastic(ElasticPerfectlyPlastic {
                 shear_modulus: 27.6e9,
                 yield_stress: 0.3e9,
-            },
+            }),
             Failure::None,
             0.0,
             "EOS: seed 000 Table 1 (Al 2024 shock parameters); G = 27.6 GPa, Y = 0.3 GPa as \
@@ -129,9 +134,9 @@ pub fn all() -> Vec<Material> {
             7830.0,
             Some(477.0),
             mie_gruneisen(4578.0, 1.33, 1.67),
-            Strength::Elastic {
+            Strength::Elastic(Elastic {
                 shear_modulus: 81.8e9,
-            },
+            }),
             Failure::None,
             0.0,
             "VALIDATION.md V4 flyer steel (seed 001; constants as Steinberg 4340), elastic",
@@ -141,10 +146,10 @@ pub fn all() -> Vec<Material> {
             17600.0,
             Some(134.0),
             mie_gruneisen(4030.0, 1.24, 1.54),
-            Strength::ElasticPerfectlyPlastic {
+            Strength::ElasticPerfectlyPlastic(ElasticPerfectlyPlastic {
                 shear_modulus: 140e9,
                 yield_stress: 1.8e9,
-            },
+            }),
             Failure::None,
             0.0,
             "VALIDATION.md V4 tungsten sintered alloy target (seed 001), elastic-perfectly-\
@@ -165,15 +170,15 @@ pub fn all() -> Vec<Material> {
             "water",
             1000.0,
             Some(4182.0),
-            Eos::Tait {
+            Eos::Tait(Tait {
                 c0: 1500.0,
                 gamma: 7.15,
                 p0: 0.0,
-            },
+            }),
             Strength::None,
-            Failure::PressureCutoff {
+            Failure::PressureCutoff(PressureCutoff {
                 min_pressure: -100.0,
-            },
+            }),
             1.0e-3,
             "Seed 002 (rho 1000, c 1500 m/s, viscosity 1e-3 Pa s, cavitation -100 Pa); Tait \
              exponent 7.15: Cole (1948) Underwater Explosions",
@@ -182,7 +187,7 @@ pub fn all() -> Vec<Material> {
             "air",
             1.225,
             Some(717.6),
-            Eos::IdealGas { gamma: 1.4 },
+            Eos::IdealGas(IdealGas { gamma: 1.4 }),
             Strength::None,
             Failure::None,
             1.81e-5,
@@ -193,20 +198,62 @@ pub fn all() -> Vec<Material> {
             "abs",
             1240.0,
             None,
-            Eos::LinearPolynomial {
+            Eos::LinearPolynomial(LinearPolynomial {
                 c: [0.0, ABS_BULK, 0.0, 0.0, 0.0, 0.0, 0.0],
-            },
-            Strength::ElasticPerfectlyPlastic {
+            }),
+            Strength::ElasticPerfectlyPlastic(ElasticPerfectlyPlastic {
                 shear_modulus: ABS_SHEAR,
                 yield_stress: 50e6,
-            },
-            Failure::MaxPrincipalStress {
+            }),
+            Failure::MaxPrincipalStress(MaxPrincipalStress {
                 tensile_strength: 50e6,
-            },
+            }),
             0.0,
             "Seed 002 Table 1 (rho 1240, E 3.5 GPa, G 1.287 GPa, tensile strength 50 MPa); \
              linear EOS p = K mu with K = E G/(3 (3G - E)) = 4.16 GPa; yield taken equal to \
              the tensile strength",
+        ),
+        material(
+            "aluminium_tillotson",
+            2700.0,
+            None,
+            Eos::Tillotson(Tillotson {
+                a: 0.5,
+                b: 1.63,
+                big_a: 75.2e9,
+                big_b: 65.0e9,
+                alpha: 5.0,
+                beta: 5.0,
+                e0: 5.0e6,
+                e_iv: 3.0e6,
+                e_cv: 13.9e6,
+            }),
+            Strength::None,
+            Failure::None,
+            0.0,
+            "Tillotson EOS: Tillotson (1962) GA-3216, as tabulated by Melosh (1989) Impact \
+             Cratering, Table AII.3 (aluminium); hydrodynamic (the source gives no strength)",
+        ),
+        material(
+            "granite_tillotson",
+            2680.0,
+            None,
+            Eos::Tillotson(Tillotson {
+                a: 0.5,
+                b: 1.3,
+                big_a: 18.0e9,
+                big_b: 18.0e9,
+                alpha: 5.0,
+                beta: 5.0,
+                e0: 16.0e6,
+                e_iv: 3.5e6,
+                e_cv: 18.0e6,
+            }),
+            Strength::None,
+            Failure::None,
+            0.0,
+            "Tillotson EOS: Melosh (1989) Impact Cratering, Table AII.3 (granite, after \
+             Tillotson 1962); hydrodynamic (the source gives no strength)",
         ),
     ]
 }
@@ -233,7 +280,7 @@ mod tests {
     #[test]
     fn entries_are_sane_and_unique() {
         let all = all();
-        assert_eq!(all.len(), 10);
+        assert_eq!(all.len(), 12);
         let names: HashSet<_> = all.iter().map(|m| m.name.as_str()).collect();
         assert_eq!(names.len(), all.len());
         for m in &all {
@@ -263,12 +310,12 @@ mod tests {
         let al = lookup("al2024").unwrap();
         assert_eq!(
             al.eos,
-            Eos::MieGruneisen {
+            Eos::MieGruneisen(MieGruneisen {
                 c0: 5328.0,
                 s: 1.338,
                 gamma0: 2.0,
                 a: 0.0
-            }
+            })
         );
         assert_eq!(al.density, 2785.0);
         let abs = lookup("abs").unwrap();
