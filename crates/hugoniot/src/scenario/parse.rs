@@ -730,13 +730,13 @@ pub fn known_keys() -> Vec<(String, &'static str)> {
     add("sph.artificial_stress", ARTIFICIAL_STRESS_KEYS);
     add("materials.NAME", MATERIAL_KEYS);
     for (kind, specs) in [
-        ("eos", EOS_MODELS),
-        ("strength", STRENGTH_MODELS),
-        ("failure", FAILURE_MODELS),
+        ("eos", crate::eos::Eos::SPECS),
+        ("strength", crate::strength::Strength::SPECS),
+        ("failure", crate::failure::Failure::SPECS),
     ] {
         add(&format!("materials.NAME.{kind}"), &["model"]);
         for spec in specs {
-            let keys: Vec<&'static str> = spec.keys.iter().map(|k| k.0).collect();
+            let keys: Vec<&'static str> = spec.params.iter().map(|p| p.key).collect();
             add(&format!("{kind}.{}", spec.name), &keys);
         }
     }
