@@ -243,7 +243,7 @@ fn fixed_steps<const D: usize>(loaded: &Loaded, steps: u64) -> Result<Raw, Bench
         particles: sim.len(),
         steps,
         wall,
-        mean_neighbours: sim.mean_neighbours(),
+        mean_neighbours: sim.sph.mean_neighbours(),
         stages: sim.stage_times,
     })
 }

@@ -71,7 +71,7 @@ fn measure<const D: usize>(text: &str, steps: u64, threads: usize) -> (usize, f6
         }
         let wall = t0.elapsed().as_secs_f64();
         let pss = sim.len() as f64 * steps as f64 / wall;
-        (sim.len(), pss, pss * sim.mean_neighbours())
+        (sim.len(), pss, pss * sim.sph.mean_neighbours())
     })
 }
 

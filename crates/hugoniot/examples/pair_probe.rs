@@ -532,7 +532,7 @@ fn main() {
         }
     });
     let n = sim.len();
-    let lists: Vec<Vec<u32>> = (0..n).map(|i| sim.neighbors.of(i).to_vec()).collect();
+    let lists: Vec<Vec<u32>> = (0..n).map(|i| sim.sph.neighbors.of(i).to_vec()).collect();
     let pairs = lists.iter().map(Vec::len).sum::<usize>() as f64;
     println!(
         "{n} particles, {pairs:.0} pairs, {:.1} a particle",
@@ -540,22 +540,22 @@ fn main() {
     );
     let ns = |s: f64| s / pairs * 1e9;
 
-    let mut rates = std::mem::take(&mut sim.rates);
+    let mut rates = std::mem::take(&mut sim.sph.rates);
     for _ in 0..3 {
         let (t1, t2) = one.install(|| {
             let t0 = Instant::now();
             hugoniot::physics::kinematics::kinematics(
-                &sim.particles,
-                &sim.neighbors,
-                &sim.params,
+                &sim.sph.particles,
+                &sim.sph.neighbors,
+                &sim.sph.params,
                 &mut rates,
             );
             let t1 = t0.elapsed().as_secs_f64();
             let t0 = Instant::now();
             hugoniot::physics::momentum_energy::momentum_energy(
-                &sim.particles,
-                &sim.neighbors,
-                &sim.params,
+                &sim.sph.particles,
+                &sim.sph.neighbors,
+                &sim.sph.params,
                 &mut rates,
             );
             (t1, t0.elapsed().as_secs_f64())
@@ -567,7 +567,7 @@ fn main() {
         );
     }
 
-    let p = &sim.particles;
+    let p = &sim.sph.particles;
     let sigma = |i: usize| {
         let (s, pr) = (p.stress_dev[i], p.pressure[i]);
         [s[0] - pr, s[1] - pr, s[2] - pr, s[3], s[4], s[5]]

@@ -183,7 +183,7 @@ pub struct RunSummary {
     /// Per-case figures: probe plateaus ("probe.NAME.COLUMN.plateau" and its start, end).
     pub metrics: BTreeMap<String, f64>,
     /// Per wall that reached its steady window: (radius m, mean pressure Pa) per gauge cell.
-    pub wall_radial: BTreeMap<String, crate::wall_record::Radial>,
+    pub wall_radial: BTreeMap<String, crate::contact::record::Radial>,
     /// Wall-clock seconds per stage of the time loop (setup excluded; output measured
     /// here, the solver stages by `Simulation`).
     pub stage_seconds: crate::timing::StageTimes,
@@ -225,7 +225,7 @@ fn resolve_probes<const D: usize>(
     sim: &Simulation<D>,
 ) -> Result<Vec<ProbeState<D>>, ScenarioError> {
     let sc = &loaded.scenario;
-    let p = &sim.particles;
+    let p = &sim.sph.particles;
     let mut out = Vec::new();
     for (k, probe) in sc.probes.iter().enumerate() {
         let at: [f64; D] = std::array::from_fn(|d| probe.at[d]);
@@ -260,9 +260,9 @@ fn resolve_probes<const D: usize>(
 }
 
 fn interpolation_grid<const D: usize>(sim: &Simulation<D>) -> CellGrid<D> {
-    let h_max = sim.particles.h.iter().cloned().fold(0.0, f64::max);
+    let h_max = sim.sph.particles.h.iter().cloned().fold(0.0, f64::max);
     CellGrid::new(
-        &sim.particles.x,
+        &sim.sph.particles.x,
         (crate::kernel::SUPPORT * h_max).max(f64::MIN_POSITIVE),
     )
 }
@@ -277,15 +277,15 @@ fn sample_probes<const D: usize>(
         match pr.follow {
             Follow::Particle => {
                 for &f in &pr.fields {
-                    sampling::particle_field(&sim.particles, pr.particle, f, row);
+                    sampling::particle_field(&sim.sph.particles, pr.particle, f, row);
                 }
             }
             Follow::Point => {
                 let g = grid.expect("grid for point probes");
                 sampling::interpolate(
-                    &sim.particles,
+                    &sim.sph.particles,
                     g,
-                    &sim.params.kernel,
+                    &sim.sph.params.kernel,
                     &pr.point,
                     &pr.fields,
                     row,
@@ -300,7 +300,7 @@ fn write_snapshot<const D: usize>(
     sim: &Simulation<D>,
     fields: &[Field],
 ) -> std::io::Result<()> {
-    let p = &sim.particles;
+    let p = &sim.sph.particles;
     let n = p.len();
     let points: Vec<[f64; 3]> = p.x.iter().map(to3).collect();
     let mut columns: Vec<(String, usize, Vec<f64>)> = Vec::new();
@@ -398,7 +398,7 @@ fn encode_state<const D: usize>(
     enc: &mut Encoder,
     sim: &mut Simulation<D>,
     ctr: &mut Counters,
-    walls: &mut crate::wall_record::WallRecorder,
+    walls: &mut crate::contact::record::WallRecorder,
 ) {
     enc.buf.clear();
     sim.transfer(enc);
@@ -446,7 +446,7 @@ fn restore<const D: usize>(
     hash: &[u8; 32],
     sim: &mut Simulation<D>,
     ctr: &mut Counters,
-    walls: &mut crate::wall_record::WallRecorder,
+    walls: &mut crate::contact::record::WallRecorder,
 ) -> Result<(PathBuf, f64), RunError> {
     let list = checkpoint::list(dir)?;
     if list.is_empty() {
@@ -476,7 +476,7 @@ fn restore<const D: usize>(
                 let problem = match (&dec.error, dec.remaining()) {
                     (Some(e), _) => Some(e.clone()),
                     (None, r) if r > 0 => Some(format!("{r} bytes are left over")),
-                    _ if sim.len() != n || sim.rates.acc.len() != n => Some(format!(
+                    _ if sim.len() != n || sim.sph.rates.acc.len() != n => Some(format!(
                         "it holds {} particles, the scenario makes {n}",
                         sim.len()
                     )),
@@ -599,7 +599,7 @@ fn run_dim<const D: usize>(
         probe_series: vec![Vec::new(); probe_header.len()],
     };
 
-    let mut walls_rec = crate::wall_record::WallRecorder::open(&dir, &sim, opts.resume)?;
+    let mut walls_rec = crate::contact::record::WallRecorder::open(&dir, &sim, opts.resume)?;
     let (mut history, mut probe_csv, resumed_from) = if opts.resume {
         let (from, t) = restore(&dir, &hash, &mut sim, &mut ctr, &mut walls_rec)?;
         walls_rec.truncate_after(t)?;
@@ -643,7 +643,7 @@ fn run_dim<const D: usize>(
                   probe_csv: &mut Option<CsvWriter>|
      -> std::io::Result<f64> {
         let en = sim.energies();
-        let (pmax, _, pmin, _) = diagnostics::pressure_extremes(&sim.particles);
+        let (pmax, _, pmin, _) = diagnostics::pressure_extremes(&sim.sph.particles);
         if pmax > ctr.extremes[0] {
             ctr.extremes[0] = pmax;
             ctr.extremes[1] = sim.time;
@@ -665,7 +665,7 @@ fn run_dim<const D: usize>(
             pmax,
             pmin,
         ];
-        row.extend_from_slice(&diagnostics::momentum(&sim.particles));
+        row.extend_from_slice(&diagnostics::momentum(&sim.sph.particles));
         history.row(&row)?;
         if let Some(csv) = probe_csv {
             let grid = if any_point_probe {
@@ -709,9 +709,9 @@ fn run_dim<const D: usize>(
                 let mut row = vec![sim.time, f * len];
                 row.extend_from_slice(&x);
                 sampling::interpolate(
-                    &sim.particles,
+                    &sim.sph.particles,
                     &grid,
-                    &sim.params.kernel,
+                    &sim.sph.params.kernel,
                     &x,
                     &prof.fields,
                     &mut row,
@@ -737,7 +737,7 @@ fn run_dim<const D: usize>(
     let mut enc = Encoder::default();
     let mut save = |sim: &mut Simulation<D>,
                     ctr: &mut Counters,
-                    walls_rec: &mut crate::wall_record::WallRecorder,
+                    walls_rec: &mut crate::contact::record::WallRecorder,
                     history: &mut CsvWriter,
                     probe_csv: &mut Option<CsvWriter>|
      -> std::io::Result<PathBuf> {
@@ -921,7 +921,7 @@ fn run_dim<const D: usize>(
     } else {
         0.0
     };
-    let mean_nb = sim.mean_neighbours();
+    let mean_nb = sim.sph.mean_neighbours();
     let mut metrics = BTreeMap::new();
     // Plateaus of every probe column (pressure, velocity components, ...).
     let times = &ctr.probe_series[0];
@@ -956,7 +956,7 @@ fn run_dim<const D: usize>(
                             metrics
                                 .insert(format!("probe.{name}.first_plateau_start"), first.start);
                             metrics.insert(format!("probe.{name}.first_plateau_end"), first.end);
-                            let mat = &sim.materials[sim.particles.material[pr.particle] as usize];
+                            let mat = &sim.sph.materials[sim.sph.particles.material[pr.particle] as usize];
                             let g = mat.strength.shear_modulus();
                             if pr.follow == Follow::Particle && g > 0.0 {
                                 let c0 = mat.eos.reference_sound_speed(mat.density);
@@ -975,10 +975,10 @@ fn run_dim<const D: usize>(
     }
     let mut wall_radial = BTreeMap::new();
     walls_rec.finish(&sim, &mut metrics, &mut wall_radial)?;
-    if sim.sound_speed_floor_hits > 0 {
+    if sim.sph.sound_speed_floor_hits > 0 {
         metrics.insert(
             "sound_speed_floor_hits".into(),
-            sim.sound_speed_floor_hits as f64,
+            sim.sph.sound_speed_floor_hits as f64,
         );
     }
     let summary = RunSummary {
@@ -990,9 +990,9 @@ fn run_dim<const D: usize>(
         particle_steps_per_second: pss,
         mean_neighbours: mean_nb,
         pair_interactions_per_second: pss * mean_nb,
-        neighbour_searches: sim.neighbors.update_counts().1,
-        neighbour_lists_refreshed: sim.neighbors.refreshed_count(),
-        fused_passes: sim.fused_passes(),
+        neighbour_searches: sim.sph.neighbors.update_counts().1,
+        neighbour_lists_refreshed: sim.sph.neighbors.refreshed_count(),
+        fused_passes: sim.sph.fused_passes(),
         energy_error: ctr.energy_error,
         max_pressure: ctr.extremes[0],
         max_pressure_time: ctr.extremes[1],

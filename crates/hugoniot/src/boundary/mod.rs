@@ -1,5 +1,5 @@
-//! What bounds the particles besides each other: rigid walls with contact and their
-//! pressure gauges (`walls`), and symmetry planes filled with mirrored ghosts (`symmetry`).
+//! The former home of the boundaries, kept as paths only: the symmetry planes are a ghost
+//! source (`crate::ghosts::symmetry`), the rigid walls are contact (`crate::contact::walls`).
 
-pub mod symmetry;
-pub mod walls;
+pub use crate::contact::walls;
+pub use crate::ghosts::symmetry;

@@ -102,14 +102,14 @@ fn allocations_per_step<const D: usize>(
         for _ in 0..warm {
             step(&mut sim);
         }
-        let refreshed = sim.neighbors.refreshed_count();
+        let refreshed = sim.sph.neighbors.refreshed_count();
         let n = allocations(|| {
             for _ in 0..steps {
                 step(&mut sim);
             }
         });
-        let contacts = sim.wall_samples.iter().map(|s| s.contacts).sum();
-        (n, contacts, sim.neighbors.refreshed_count() - refreshed)
+        let contacts = sim.contact.samples.iter().map(|s| s.contacts).sum();
+        (n, contacts, sim.sph.neighbors.refreshed_count() - refreshed)
     })
 }
 

@@ -93,8 +93,8 @@ fn the_passes_stay_apart_where_pass_2_reads_pass_1() {
         let text = bar.replace("xsph = 0.5", edit);
         assert_ne!(text, bar);
         let mut sim = Simulation::<2>::new(&load(&text)).unwrap();
-        assert!(!sim.fused_passes(), "{what}: fused by default");
-        assert!(!sim.set_fused_passes(true), "{what}: fused when asked");
+        assert!(!sim.sph.fused_passes(), "{what}: fused by default");
+        assert!(!sim.sph.set_fused_passes(true), "{what}: fused when asked");
     }
 }
 

@@ -47,7 +47,7 @@ fn check_pair(flyer: &str, target: &str) {
     let m = impedance_match(&hf, &ht, 1000.0);
     let mut sim = Simulation::<1>::new(&load(&scenario(flyer, target, dx, end))).unwrap();
     advance_to(&mut sim, end);
-    let p = &sim.particles;
+    let p = &sim.sph.particles;
     // Target: a right-running shock. Flyer: mirror it (x -> -x, v -> V - v) so that its
     // left-running shock is right-running, with the velocity jump V - u.
     let tgt: Vec<_> = (0..p.len())

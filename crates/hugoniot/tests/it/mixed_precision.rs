@@ -52,7 +52,7 @@ fn v1_in_mixed_precision_keeps_the_rankine_hugoniot_state() {
     };
     let m = impedance_match(&al, &al, 1000.0);
     let mut sim = Simulation::<1>::new(&loaded).unwrap();
-    let p0 = hugoniot::diagnostics::momentum(&sim.particles)[0];
+    let p0 = hugoniot::diagnostics::momentum(&sim.sph.particles)[0];
     for t in [1e-6, 5e-6, 8e-6] {
         advance_to(&mut sim, t);
         let s = shock_in_body(&sim, 1, f64::INFINITY, 10.0 * h, 1e-3);
@@ -70,7 +70,7 @@ fn v1_in_mixed_precision_keeps_the_rankine_hugoniot_state() {
         assert!(eu.abs() < 1e-3, "velocity off by {:.4}% at {t}", eu * 100.0);
     }
     // Momentum to the round-off of the f32 pair sums (the f64 passes: 1e-12).
-    let p1 = hugoniot::diagnostics::momentum(&sim.particles)[0];
+    let p1 = hugoniot::diagnostics::momentum(&sim.sph.particles)[0];
     let dp = (p1 - p0).abs() / p0.abs();
     println!("mixed: momentum drift {dp:.2e}");
     assert!(dp < 1e-6, "momentum drift {dp:e}");

@@ -72,11 +72,11 @@ fn check_v1(dx: f64) {
 fn v1_conserves_momentum_and_energy() {
     let loaded = load(&v1_text(5e-5, 8e-6));
     let mut sim = Simulation::<1>::new(&loaded).unwrap();
-    let p0 = hugoniot::diagnostics::momentum(&sim.particles)[0];
-    let e0 = hugoniot::diagnostics::energies(&sim.particles, &sim.materials);
+    let p0 = hugoniot::diagnostics::momentum(&sim.sph.particles)[0];
+    let e0 = hugoniot::diagnostics::energies(&sim.sph.particles, &sim.sph.materials);
     advance_to(&mut sim, 8e-6);
-    let p1 = hugoniot::diagnostics::momentum(&sim.particles)[0];
-    let e1 = hugoniot::diagnostics::energies(&sim.particles, &sim.materials);
+    let p1 = hugoniot::diagnostics::momentum(&sim.sph.particles)[0];
+    let e1 = hugoniot::diagnostics::energies(&sim.sph.particles, &sim.sph.materials);
     let dp = (p1 - p0).abs() / p0.abs();
     let de = (e1.total() - e0.total()) / e0.kinetic;
     println!(

@@ -60,7 +60,7 @@ fn axis_state<const D: usize>(dx: f64, half: f64) -> (f64, f64, f64, usize) {
     // The plateau between the release from the flyer's rear face and the shock, at fixed
     // material positions (initial x in [1.5, 3.5] mm) on the axis, the same set in every
     // dimension: the comparison does not depend on how the front is smeared.
-    let p = &sim.particles;
+    let p = &sim.sph.particles;
     let sel: Vec<usize> = (0..p.len())
         .filter(|&i| {
             p.body[i] == 1

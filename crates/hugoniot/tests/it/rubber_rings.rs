@@ -45,7 +45,7 @@ velocity = [{mv:e}, 0.0]
 
 /// Connected pieces of each body: particles closer than `link` belong together.
 pub fn pieces<const D: usize>(sim: &Simulation<D>, link: f64) -> Vec<usize> {
-    let p = &sim.particles;
+    let p = &sim.sph.particles;
     let n = p.len();
     let mut parent: Vec<usize> = (0..n).collect();
     fn find(parent: &mut [usize], mut i: usize) -> usize {
@@ -80,7 +80,7 @@ pub fn pieces<const D: usize>(sim: &Simulation<D>, link: f64) -> Vec<usize> {
 
 /// Mean x velocity of a body, m/s.
 fn body_velocity(sim: &Simulation<2>, body: u16) -> f64 {
-    let p = &sim.particles;
+    let p = &sim.sph.particles;
     let ids: Vec<usize> = (0..p.len()).filter(|&i| p.body[i] == body).collect();
     ids.iter().map(|&i| p.v[i][0]).sum::<f64>() / ids.len() as f64
 }

@@ -63,7 +63,7 @@ spacing = {dx:e}
     while sim.time < 2.0e-6 && first.is_none() {
         let dt = sim.dt_stable;
         sim.advance(dt).unwrap();
-        let p = &sim.particles;
+        let p = &sim.sph.particles;
         let failed: Vec<usize> = (0..p.len()).filter(|&i| p.damage[i] >= 1.0).collect();
         if !failed.is_empty() {
             let x = failed.iter().map(|&i| p.x_initial[i][0]).sum::<f64>() / failed.len() as f64;
@@ -73,7 +73,7 @@ spacing = {dx:e}
     let (x, t) = first.expect("the target should spall");
     // Let the spall open, and check the damage stays where it started.
     advance_to(&mut sim, 2.0e-6);
-    let p = &sim.particles;
+    let p = &sim.sph.particles;
     let failed: Vec<f64> = (0..p.len())
         .filter(|&i| p.damage[i] >= 1.0)
         .map(|i| p.x_initial[i][0])

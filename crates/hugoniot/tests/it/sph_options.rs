@@ -11,9 +11,9 @@ fn run(edit: impl Fn(String) -> String, tol: f64) -> f64 {
     let dx = 5e-5;
     let text = edit(v1_text(dx, 1e-6));
     let mut sim = Simulation::<1>::new(&load(&text)).unwrap();
-    let p0 = hugoniot::diagnostics::momentum(&sim.particles)[0];
+    let p0 = hugoniot::diagnostics::momentum(&sim.sph.particles)[0];
     advance_to(&mut sim, 1e-6);
-    let p1 = hugoniot::diagnostics::momentum(&sim.particles)[0];
+    let p1 = hugoniot::diagnostics::momentum(&sim.sph.particles)[0];
     assert!(
         (p1 - p0).abs() < 1e-12 * p0.abs(),
         "momentum drift {}",
@@ -232,26 +232,26 @@ spacing = 1.0e-3
 #[test]
 fn density_diffusion_is_delta_h_c_times_the_laplacian_of_rho() {
     let mut sim = Simulation::<2>::new(&load(&still_water(false))).unwrap();
-    let (eps, l, rho0) = (1.0e-3, 10.0e-3, sim.particles.rho[0]);
+    let (eps, l, rho0) = (1.0e-3, 10.0e-3, sim.sph.particles.rho[0]);
     let centre = [-12.0e-3, 0.0];
-    for i in 0..sim.particles.len() {
-        let x = sim.particles.x[i];
+    for i in 0..sim.sph.particles.len() {
+        let x = sim.sph.particles.x[i];
         let r2 = (x[0] - centre[0]).powi(2) + (x[1] - centre[1]).powi(2);
-        sim.particles.rho[i] = rho0 * (1.0 + eps * r2 / (l * l));
+        sim.sph.particles.rho[i] = rho0 * (1.0 + eps * r2 / (l * l));
     }
-    sim.update_eos();
+    sim.sph.update_eos();
     sim.evaluate();
     let mut checked = 0;
     let mut worst: f64 = 0.0;
-    for i in 0..sim.particles.len() {
-        let x = sim.particles.x[i];
+    for i in 0..sim.sph.particles.len() {
+        let x = sim.sph.particles.x[i];
         // Interior: the support (2.4 mm) within the block.
         if (x[0] - centre[0]).abs() > 8.0e-3 || (x[1] - centre[1]).abs() > 8.0e-3 {
             continue;
         }
-        let p = &sim.particles;
+        let p = &sim.sph.particles;
         let want = 4.0 * 0.1 * p.h[i] * p.sound_speed[i] * rho0 * eps / (l * l);
-        let got = sim.rates.drho[i];
+        let got = sim.sph.rates.drho[i];
         worst = worst.max((got / want - 1.0).abs());
         checked += 1;
     }
@@ -268,10 +268,10 @@ fn density_diffusion_is_delta_h_c_times_the_laplacian_of_rho() {
     // Off, the same state at rest has no density rate.
     let off = still_water(false).replace("density_diffusion = 0.1", "");
     let mut still = Simulation::<2>::new(&load(&off)).unwrap();
-    still.particles.rho.clone_from(&sim.particles.rho);
-    still.update_eos();
+    still.sph.particles.rho.clone_from(&sim.sph.particles.rho);
+    still.sph.update_eos();
     still.evaluate();
-    assert!(still.rates.drho.iter().all(|d| *d == 0.0));
+    assert!(still.sph.rates.drho.iter().all(|d| *d == 0.0));
 }
 
 /// Nothing diffuses between two materials: two fluids of different density side by side,
@@ -284,9 +284,9 @@ fn density_diffusion_stays_within_a_material() {
         .particles
         .material
         .iter()
-        .any(|m| *m != sim.particles.material[0]));
+        .any(|m| *m != sim.sph.particles.material[0]));
     sim.evaluate();
-    let moving = sim.rates.drho.iter().filter(|d| **d != 0.0).count();
+    let moving = sim.sph.rates.drho.iter().filter(|d| **d != 0.0).count();
     assert_eq!(moving, 0, "{moving} particles change density at rest");
 }
 
@@ -301,7 +301,7 @@ fn pairs_beyond_the_support_add_nothing() {
     use hugoniot::physics::{kinematics::kinematics, momentum_energy::momentum_energy};
     let mut sim = Simulation::<2>::new(&load(&crate::resume::skin_bars())).unwrap();
     advance_to(&mut sim, 1.5e-7);
-    let p = &sim.particles;
+    let p = &sim.sph.particles;
     let n = p.x.len();
     let exact = NeighborList::brute_force(&p.x, &p.h, n);
     // The brute-force lists of h scaled by 1.3: the pairs within 1.3 supports.
@@ -309,9 +309,9 @@ fn pairs_beyond_the_support_add_nothing() {
     let wide = NeighborList::brute_force(&p.x, &h_wide, n);
     assert!(wide.total_pairs() > exact.total_pairs() * 3 / 2);
     let rates = |nl: &NeighborList| {
-        let mut r = sim.rates.clone();
-        kinematics(p, nl, &sim.params, &mut r);
-        momentum_energy(p, nl, &sim.params, &mut r);
+        let mut r = sim.sph.rates.clone();
+        kinematics(p, nl, &sim.sph.params, &mut r);
+        momentum_energy(p, nl, &sim.sph.params, &mut r);
         r
     };
     let (a, b) = (rates(&exact), rates(&wide));

@@ -36,7 +36,7 @@ spacing = {dx:e}
 
 /// (x, -sigma_xx, v) of the target's particles: compression positive.
 fn longitudinal<const D: usize>(sim: &Simulation<D>, body: u16) -> Vec<(f64, f64, f64)> {
-    let p = &sim.particles;
+    let p = &sim.sph.particles;
     (0..p.len())
         .filter(|&i| p.body[i] == body)
         .map(|i| (p.x[i][0], p.pressure[i] - p.stress_dev[i][0], p.v[i][0]))

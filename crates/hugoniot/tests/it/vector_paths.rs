@@ -232,26 +232,26 @@ spacing = 1.0e-3
 fn the_eos_of_each_particle_whatever_its_chunk() {
     use hugoniot::simulation::Simulation;
     let mut sim = Simulation::<1>::new(&load(THREE_MATERIALS)).unwrap();
-    let n = sim.particles.len();
+    let n = sim.sph.particles.len();
     assert_eq!(n, 31, "13 + 11 + 7 particles");
     assert!(!n.is_multiple_of(8), "a short chunk at the end");
     // Densities from tension to strong compression, energies of both signs.
     for i in 0..n {
-        let m = &sim.materials[sim.particles.material[i] as usize];
+        let m = &sim.sph.materials[sim.sph.particles.material[i] as usize];
         let k = i as f64;
-        sim.particles.rho[i] = m.density * (0.8 + 0.6 * (0.37 * k).sin().abs());
-        sim.particles.e[i] = 2e5 * (0.71 * k).cos();
+        sim.sph.particles.rho[i] = m.density * (0.8 + 0.6 * (0.37 * k).sin().abs());
+        sim.sph.particles.e[i] = 2e5 * (0.71 * k).cos();
     }
     for isa in [Isa::Baseline, Isa::Avx2, Isa::Avx512] {
         force_isa(Some(isa));
-        sim.particles
+        sim.sph.particles
             .pressure
             .iter_mut()
             .for_each(|p| *p = f64::NAN);
-        sim.update_eos();
+        sim.sph.update_eos();
         for i in 0..n {
-            let p = &sim.particles;
-            let m = &sim.materials[p.material[i] as usize];
+            let p = &sim.sph.particles;
+            let m = &sim.sph.materials[p.material[i] as usize];
             let s = m.eos.evaluate(m.density, p.rho[i], p.e[i]);
             // No strength and no failure: c = sqrt(c^2 + 0).
             let c = (s.sound_speed_sq + 0.0 / (3.0 * p.rho[i])).sqrt();

@@ -493,14 +493,14 @@ directory = "unused"
             );
             let loaded = load(&text);
             let mut sim = hugoniot::simulation::Simulation::<2>::new(&loaded).unwrap();
-            let p0 = hugoniot::diagnostics::momentum(&sim.particles);
+            let p0 = hugoniot::diagnostics::momentum(&sim.sph.particles);
             let e0 = sim.energies();
             advance_to(&mut sim, 3.0e-6);
-            let p1 = hugoniot::diagnostics::momentum(&sim.particles);
+            let p1 = hugoniot::diagnostics::momentum(&sim.sph.particles);
             let e1 = sim.energies();
             let err = (e1.total() - e0.total()) / e0.kinetic;
             (
-                sim.wall_impulse[0].clone(),
+                sim.contact.impulse[0].clone(),
                 p0,
                 p1,
                 e1.contact_work / e0.kinetic,

@@ -41,7 +41,7 @@ pub fn shock_in_body<const D: usize>(
     skip: f64,
     width: f64,
 ) -> ShockState {
-    let p = &sim.particles;
+    let p = &sim.sph.particles;
     let pts: Vec<(f64, f64, f64)> = (0..p.len())
         .filter(|&i| p.body[i] == body && (1..D).all(|k| p.x[i][k].abs() < core))
         .map(|i| (p.x[i][0], p.pressure[i], p.v[i][0]))

@@ -10,10 +10,11 @@
 //! across the plane vanish by symmetry, the normal stress is carried in full.
 //!
 //! Pass-1 results that pass 2 reads from a neighbour (the gradient correction L_j and the
-//! artificial stress R_j) are mirrored the same way (`mirror_matrices`). The ghosts live only
-//! during a rate evaluation: `Simulation::evaluate` removes them when it is done, so every
-//! other part of the code sees the owned particles only.
+//! artificial stress R_j) are mirrored the same way (`GhostRange::mirror_matrices`). The
+//! ghosts live only during a rate evaluation: `Simulation::evaluate` removes them when it is
+//! done, so every other part of the code sees the owned particles only.
 
+use super::{GhostRange, GhostSource};
 use crate::math::{dot, Matrix, Vector};
 use crate::particles::Particles;
 
@@ -77,32 +78,21 @@ impl<const D: usize> Plane<D> {
     }
 }
 
-/// The planes and the ghosts of the current evaluation.
+/// The symmetry planes: a ghost source (`GhostSource`) that mirrors, plane after plane,
+/// every particle within the kernel support of a plane, ghosts of the planes before
+/// included.
 #[derive(Debug, Clone, Default)]
 pub struct Symmetry<const D: usize> {
     pub planes: Vec<Plane<D>>,
-    /// Per ghost (index n_owned + g): the owned particle it images.
-    source: Vec<u32>,
-    /// Per ghost: the combined reflection that maps its source onto it.
-    map: Vec<Matrix<D>>,
 }
 
 impl<const D: usize> Symmetry<D> {
     pub fn new(planes: Vec<Plane<D>>) -> Self {
-        Symmetry {
-            planes,
-            source: Vec::new(),
-            map: Vec::new(),
-        }
+        Symmetry { planes }
     }
 
     pub fn is_empty(&self) -> bool {
         self.planes.is_empty()
-    }
-
-    /// Number of ghosts of the current evaluation.
-    pub fn ghosts(&self) -> usize {
-        self.source.len()
     }
 
     /// Owned particles that crossed a plane are reflected back (position and velocity):
@@ -113,97 +103,6 @@ impl<const D: usize> Symmetry<D> {
             for i in 0..n_owned {
                 pl.fold_back(p, i);
             }
-        }
-    }
-
-    /// Forget the ghosts of the last evaluation (the caller truncates the particles).
-    pub fn clear(&mut self) {
-        self.source.clear();
-        self.map.clear();
-    }
-
-    /// Append the ghosts of every particle within `range` of a plane (owned particles and,
-    /// plane after plane, the ghosts before). `p` holds exactly `n_owned` particles.
-    pub fn fill(&mut self, p: &mut Particles<D>, n_owned: usize, range: f64) {
-        debug_assert_eq!(p.len(), n_owned);
-        self.clear();
-        // By index, a copy of one plane at a time (a clone of the list allocated every step).
-        for k in 0..self.planes.len() {
-            let pl = self.planes[k];
-            self.mirror_across(p, n_owned, range, &pl, |_, _| true);
-        }
-    }
-
-    /// Append the mirror image across `pl` of every particle (owned or ghost) within
-    /// `range` of it for which `keep(p, i)` holds.
-    pub fn mirror_across(
-        &mut self,
-        p: &mut Particles<D>,
-        n_owned: usize,
-        range: f64,
-        pl: &Plane<D>,
-        keep: impl Fn(&Particles<D>, usize) -> bool,
-    ) {
-        let r = pl.reflection();
-        let current = p.len();
-        for i in 0..current {
-            let d = pl.distance(&p.x[i]);
-            if d < range && d >= 0.0 && keep(p, i) {
-                let (src, prev) = if i < n_owned {
-                    (i as u32, crate::math::identity::<D>())
-                } else {
-                    (self.source[i - n_owned], self.map[i - n_owned])
-                };
-                // The image of a ghost is its source mapped by r * prev; mirroring
-                // particle i (already mapped by prev) by r gives the same thing.
-                p.push_image(i, &r, &pl.point);
-                self.source.push(src);
-                self.map.push(mat_mul(&r, &prev));
-            }
-        }
-    }
-
-    /// Copy the scalars that change between `fill` and pass 2 (density after summation,
-    /// pressure and sound speed after the EOS) from each ghost's source.
-    pub fn sync_scalars(&self, p: &mut Particles<D>, n_owned: usize) {
-        for (g, &s) in self.source.iter().enumerate() {
-            let (i, s) = (n_owned + g, s as usize);
-            p.rho[i] = p.rho[s];
-            p.pressure[i] = p.pressure[s];
-            p.sound_speed[i] = p.sound_speed[s];
-            p.damage[i] = p.damage[s];
-        }
-    }
-
-    /// Extend a per-owned-particle tensor field to the ghosts: M' = R M R^T.
-    pub fn mirror_matrices(&self, m: &mut Vec<Matrix<D>>, n_owned: usize) {
-        m.truncate(n_owned);
-        for (g, &s) in self.source.iter().enumerate() {
-            let r = &self.map[g];
-            let src = m[s as usize];
-            let mut out = [[0.0; D]; D];
-            for a in 0..D {
-                for b in 0..D {
-                    let mut t = 0.0;
-                    for c in 0..D {
-                        for d in 0..D {
-                            t += r[a][c] * src[c][d] * r[b][d];
-                        }
-                    }
-                    out[a][b] = t;
-                }
-            }
-            m.push(out);
-        }
-    }
-
-    /// As `mirror_matrices`, for a symmetric field kept as [xx, yy, zz, xy, yz, zx] (the
-    /// gradient correction): mirrored as the stress is (`particles::rotate_sym6`).
-    pub fn mirror_symmetric(&self, m: &mut Vec<crate::math::Sym>, n_owned: usize) {
-        m.truncate(n_owned);
-        for (g, &s) in self.source.iter().enumerate() {
-            let out = crate::particles::rotate_sym6(&m[s as usize], &self.map[g]);
-            m.push(out);
         }
     }
 
@@ -224,16 +123,20 @@ impl<const D: usize> Symmetry<D> {
     }
 }
 
-fn mat_mul<const D: usize>(a: &Matrix<D>, b: &Matrix<D>) -> Matrix<D> {
-    let mut m = [[0.0; D]; D];
-    for i in 0..D {
-        for j in 0..D {
-            for k in 0..D {
-                m[i][j] += a[i][k] * b[k][j];
-            }
+impl<const D: usize> GhostSource<D> for Symmetry<D> {
+    fn is_active(&self) -> bool {
+        !self.is_empty()
+    }
+
+    /// Fold back what crossed any plane, then mirror across each plane in order (each
+    /// plane mirrors the ghosts of the planes before as well).
+    fn fill(&self, p: &mut Particles<D>, n_owned: usize, range: f64, ghosts: &mut GhostRange<D>) {
+        debug_assert_eq!(p.len(), n_owned);
+        self.fold_back(p, n_owned);
+        for pl in &self.planes {
+            ghosts.mirror_across(p, n_owned, range, pl, |_, _| true);
         }
     }
-    m
 }
 
 #[cfg(test)]
@@ -270,12 +173,13 @@ mod tests {
             Plane::new(&[0.0, 0.0], &[1.0, 0.0]),
             Plane::new(&[0.0, 0.0], &[0.0, 1.0]),
         ];
-        let mut sym = Symmetry::new(planes);
+        let sym = Symmetry::new(planes);
+        let mut ghosts = GhostRange::default();
         // One particle near the corner, one near the x = 0 plane only, one far away.
         let mut p = particles_at(&[[0.05, 0.05], [0.05, 1.0], [1.0, 1.0]]);
-        sym.fill(&mut p, 3, 0.2);
+        sym.fill(&mut p, 3, 0.2, &mut ghosts);
         // Corner particle: images across x, across y, and across both; the second: one.
-        assert_eq!(sym.ghosts(), 4);
+        assert_eq!(ghosts.len(), 4);
         let xs: Vec<_> = p.x[3..].to_vec();
         assert!(xs.contains(&[-0.05, 0.05]));
         assert!(xs.contains(&[-0.05, 1.0]));
@@ -300,16 +204,17 @@ mod tests {
 
     #[test]
     fn mirrored_matrices_follow_the_reflection() {
-        let mut sym = Symmetry::new(vec![Plane::new(&[0.0, 0.0], &[1.0, 0.0])]);
+        let sym = Symmetry::new(vec![Plane::new(&[0.0, 0.0], &[1.0, 0.0])]);
+        let mut ghosts = GhostRange::default();
         let mut p = particles_at(&[[0.05, 0.0]]);
-        sym.fill(&mut p, 1, 0.2);
+        sym.fill(&mut p, 1, 0.2, &mut ghosts);
         let mut m = vec![[[2.0, 0.3], [0.3, 1.0]]];
-        sym.mirror_matrices(&mut m, 1);
+        ghosts.mirror_matrices(&mut m, 1);
         assert_eq!(m.len(), 2);
         assert_eq!(m[1], [[2.0, -0.3], [-0.3, 1.0]]);
         // The upper-triangle form (the gradient correction's) gives the same image.
         let mut s = vec![crate::math::sym_of(&[[2.0, 0.3], [0.3, 1.0]])];
-        sym.mirror_symmetric(&mut s, 1);
+        ghosts.mirror_symmetric(&mut s, 1);
         assert_eq!(s.len(), 2);
         assert_eq!(crate::math::sym_matrix::<2>(&s[1]), m[1]);
     }

@@ -83,10 +83,10 @@ impl WallRecorder {
         append: bool,
     ) -> std::io::Result<Self> {
         let mut walls = Vec::new();
-        if !sim.walls.is_empty() {
+        if !sim.contact.walls.is_empty() {
             std::fs::create_dir_all(dir.join("walls"))?;
         }
-        for wall in &sim.walls {
+        for wall in &sim.contact.walls {
             let header: Vec<String> = [
                 "time_s",
                 "force_normal_N",
@@ -174,10 +174,10 @@ impl WallRecorder {
     /// One row per wall at the simulation's current time.
     pub fn step<const D: usize>(&mut self, sim: &Simulation<D>) -> std::io::Result<()> {
         for (w, rec) in self.walls.iter_mut().enumerate() {
-            let Some(s) = sim.wall_samples.get(w) else {
+            let Some(s) = sim.contact.samples.get(w) else {
                 continue;
             };
-            let wall = &sim.walls[w];
+            let wall = &sim.contact.walls[w];
             let centre = s.cells.get(wall.gauge.centre()).copied().unwrap_or(0.0);
             let impulse = normal_impulse(sim, w);
             rec.csv.row(&[
@@ -219,10 +219,10 @@ impl WallRecorder {
     /// The gauge map at a snapshot time (rewrites `walls/NAME_map.csv` atomically).
     pub fn snapshot<const D: usize>(&mut self, sim: &Simulation<D>) -> std::io::Result<()> {
         for (w, rec) in self.walls.iter_mut().enumerate() {
-            let Some(s) = sim.wall_samples.get(w) else {
+            let Some(s) = sim.contact.samples.get(w) else {
                 continue;
             };
-            let g = &sim.walls[w].gauge;
+            let g = &sim.contact.walls[w].gauge;
             for (c, &p) in s.cells.iter().enumerate() {
                 let (u, v) = g.cell_centre(c);
                 rec.map_rows
@@ -254,7 +254,7 @@ impl WallRecorder {
         for (w, rec) in self.walls.iter_mut().enumerate() {
             rec.csv.flush()?;
             let key = |k: &str| format!("wall.{}.{k}", rec.name);
-            let wall = &sim.walls[w];
+            let wall = &sim.contact.walls[w];
             let impulse = normal_impulse(sim, w);
             metrics.insert(key("impulse_normal"), impulse);
             if let Some((p, t)) = wall_gauge::peak(&rec.t, &rec.centre) {
@@ -361,9 +361,9 @@ impl WallRecorder {
 
 /// The impulse wall `w` gave the modelled particles, along its normal, N s.
 fn normal_impulse<const D: usize>(sim: &Simulation<D>, w: usize) -> f64 {
-    sim.wall_impulse[w]
+    sim.contact.impulse[w]
         .iter()
-        .zip(&sim.walls[w].normal)
+        .zip(&sim.contact.walls[w].normal)
         .map(|(a, b)| a * b)
         .sum()
 }
@@ -379,9 +379,9 @@ fn map_header() -> Vec<String> {
 /// and its length along the normal.
 fn projectile<const D: usize>(
     sim: &Simulation<D>,
-    wall: &crate::boundary::walls::Wall<D>,
+    wall: &crate::contact::walls::Wall<D>,
 ) -> Option<Projectile> {
-    let p = &sim.particles;
+    let p = &sim.sph.particles;
     let mut best: Option<(f64, u16)> = None;
     for i in 0..p.len() {
         if !wall.covers(&p.x[i]) {
@@ -417,10 +417,10 @@ fn projectile<const D: usize>(
         mom += p.mass[i] * vn;
         mass += p.mass[i];
         material = p.material[i];
-        dp = p.h0[i] / sim.params.h_factor;
+        dp = p.h0[i] / sim.sph.params.h_factor;
     }
     let speed = -mom / mass;
-    let mat = &sim.materials[material as usize];
+    let mat = &sim.sph.materials[material as usize];
     let h = LinearHugoniot::from_material(mat);
     let p_h = h.map(|h| h.pressure(speed));
     let release_speed = h.map(|h| WilbeckImpact::new(&h, speed).release_speed);

@@ -41,7 +41,7 @@
 //! (1 - |u|/cell)(1 - |w|/cell), over the cell area: a weighted mean over twice the cell's
 //! edge, where the centre cell is a plain mean over the cell.
 
-use crate::boundary::symmetry::Symmetry;
+use crate::ghosts::symmetry::Symmetry;
 use crate::math::{dot, Vector};
 use crate::particles::Particles;
 use crate::scenario::{ContactModel, Wall as WallSpec};
