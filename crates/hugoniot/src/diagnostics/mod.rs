@@ -1,6 +1,8 @@
 //! Energies, probes, profiles and the figures a summary reports.
 
+pub mod hel;
 pub mod plateau;
+pub mod probes;
 pub mod sampling;
 pub mod shock;
 pub mod wall_gauge;
