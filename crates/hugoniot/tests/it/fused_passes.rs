@@ -11,7 +11,7 @@ use hugoniot::simulation::Simulation;
 fn twins(text: &str, t: f64) -> (Simulation<2>, Simulation<2>) {
     let make = || {
         let mut s = Simulation::<2>::new(&load(text)).unwrap();
-        s.set_fused_passes(false);
+        s.sph.set_fused_passes(false);
         advance_to(&mut s, t);
         s
     };
@@ -38,10 +38,10 @@ fn one_loop_gives_pass_2_bit_for_bit_and_pass_1_to_round_off() {
     ];
     for (contact, text) in cases {
         let (mut fused, mut apart) = twins(&text, 1.5e-7);
-        assert!(fused.set_fused_passes(true), "{contact}: the bar can fuse");
+        assert!(fused.sph.set_fused_passes(true), "{contact}: the bar can fuse");
         fused.evaluate();
         apart.evaluate();
-        let (a, b) = (&fused.rates, &apart.rates);
+        let (a, b) = (&fused.sph.rates, &apart.sph.rates);
         assert_eq!(a.acc, b.acc, "{contact}: acc");
         assert_eq!(a.de, b.de, "{contact}: de");
         assert_eq!(a.max_mu, b.max_mu, "{contact}: max mu");
@@ -110,19 +110,19 @@ fn fused_runs_keep_their_bits_across_threads_and_follow_the_two_passes() {
             .unwrap();
         pool.install(|| {
             let mut s = Simulation::<2>::new(&load(&text)).unwrap();
-            assert_eq!(s.set_fused_passes(fused), fused);
+            assert_eq!(s.sph.set_fused_passes(fused), fused);
             advance_to(&mut s, 3.0e-7);
             s
         })
     };
     let (one, two, apart) = (run(1, true), run(2, true), run(1, false));
     assert_eq!(
-        one.particles.x, two.particles.x,
+        one.sph.particles.x, two.sph.particles.x,
         "positions, 1 and 2 threads"
     );
-    assert_eq!(one.particles.v, two.particles.v, "velocities");
-    assert_eq!(one.particles.e, two.particles.e, "energies");
-    assert_eq!(one.particles.stress_dev, two.particles.stress_dev, "stress");
+    assert_eq!(one.sph.particles.v, two.sph.particles.v, "velocities");
+    assert_eq!(one.sph.particles.e, two.sph.particles.e, "energies");
+    assert_eq!(one.sph.particles.stress_dev, two.sph.particles.stress_dev, "stress");
     assert_eq!(one.steps, apart.steps);
     // The impact is at 3.5 GPa: the fields are far from 0, and round-off stays round-off
     // over 300 steps.
@@ -133,12 +133,12 @@ fn fused_runs_keep_their_bits_across_threads_and_follow_the_two_passes() {
             .fold(0.0f64, |m, (u, v)| m.max((u - v).abs()))
             / s
     };
-    let dv = worst(&flat(&one.particles.v), &flat(&apart.particles.v));
+    let dv = worst(&flat(&one.sph.particles.v), &flat(&apart.sph.particles.v));
     let ds = worst(
-        &flat(&one.particles.stress_dev),
-        &flat(&apart.particles.stress_dev),
+        &flat(&one.sph.particles.stress_dev),
+        &flat(&apart.sph.particles.stress_dev),
     );
-    let de = worst(&one.particles.e, &apart.particles.e);
+    let de = worst(&one.sph.particles.e, &apart.sph.particles.e);
     println!("fused against apart after 300 steps: v {dv:.1e}, S {ds:.1e}, e {de:.1e}");
     assert!(
         dv > 0.0,

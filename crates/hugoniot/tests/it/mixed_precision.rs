@@ -103,11 +103,11 @@ fn rates_against_double(text: &str, mirror: bool) {
         s
     };
     let (mut double, mut single) = (make(), make());
-    assert_eq!(double.particles.x, single.particles.x);
-    single.params.mixed = true;
+    assert_eq!(double.sph.particles.x, single.sph.particles.x);
+    single.sph.params.mixed = true;
     double.evaluate();
     single.evaluate();
-    let (a, b) = (&double.rates, &single.rates);
+    let (a, b) = (&double.sph.rates, &single.sph.rates);
     let cases = [
         ("acc", worst(&flat(&a.acc), &flat(&b.acc))),
         ("de", worst(&a.de, &b.de)),
@@ -172,10 +172,10 @@ fn mixed_rates_in_3d_are_the_double_ones_to_single_precision_round_off() {
         s
     };
     let (mut double, mut single) = (make(), make());
-    single.params.mixed = true;
+    single.sph.params.mixed = true;
     double.evaluate();
     single.evaluate();
-    let (a, b) = (&double.rates, &single.rates);
+    let (a, b) = (&double.sph.rates, &single.sph.rates);
     for (what, w) in [
         ("acc", worst(&flat(&a.acc), &flat(&b.acc))),
         ("de", worst(&a.de, &b.de)),
@@ -213,19 +213,19 @@ fn mixed_runs_keep_their_bits_across_threads_and_instruction_sets() {
     let base = run(2, &text);
     force_isa(None);
     for (what, other) in [("2 threads", &two), ("baseline", &base)] {
-        assert_eq!(one.particles.x, other.particles.x, "{what}: positions");
-        assert_eq!(one.particles.v, other.particles.v, "{what}: velocities");
-        assert_eq!(one.particles.e, other.particles.e, "{what}: energies");
+        assert_eq!(one.sph.particles.x, other.sph.particles.x, "{what}: positions");
+        assert_eq!(one.sph.particles.v, other.sph.particles.v, "{what}: velocities");
+        assert_eq!(one.sph.particles.e, other.sph.particles.e, "{what}: energies");
         assert_eq!(
-            one.particles.stress_dev, other.particles.stress_dev,
+            one.sph.particles.stress_dev, other.sph.particles.stress_dev,
             "{what}: stress"
         );
     }
     let double = run(2, &bars());
-    let dv = worst(&flat(&double.particles.v), &flat(&one.particles.v));
+    let dv = worst(&flat(&double.sph.particles.v), &flat(&one.sph.particles.v));
     let ds = worst(
-        &flat(&double.particles.stress_dev),
-        &flat(&one.particles.stress_dev),
+        &flat(&double.sph.particles.stress_dev),
+        &flat(&one.sph.particles.stress_dev),
     );
     println!(
         "mixed against double after {} steps: v {dv:.1e}, S {ds:.1e}",

@@ -118,10 +118,10 @@ fn the_verlet_skin_changes_only_round_off() {
         }
         let (a, b) = (&sims[0], &sims[1]);
         assert_eq!(a.steps, b.steps);
-        let (updates, searches) = b.neighbors.update_counts();
-        assert_eq!(updates, a.neighbors.update_counts().0);
+        let (updates, searches) = b.sph.neighbors.update_counts();
+        assert_eq!(updates, a.sph.neighbors.update_counts().0);
         assert_eq!(
-            a.neighbors.update_counts().1,
+            a.sph.neighbors.update_counts().1,
             updates,
             "no skin: a search each time"
         );
@@ -131,7 +131,7 @@ fn the_verlet_skin_changes_only_round_off() {
         );
         // Without ghosts the lists keep a margin beyond the support and serve for many
         // steps; with ghosts they are exact, filtered at each update.
-        let filters = b.neighbors.filter_count();
+        let filters = b.sph.neighbors.filter_count();
         if contact == "repulsive" {
             assert!(
                 filters * 10 < updates,
@@ -146,7 +146,7 @@ fn the_verlet_skin_changes_only_round_off() {
         }
         // The same neighbours within the support (in another order; the skin's lists may
         // hold more, beyond it, which add nothing), so the same state to round-off.
-        let p = &b.particles;
+        let p = &b.sph.particles;
         // (A ghost of the last evaluation, removed since, is past the particles.)
         let within = |i: usize, j: u32| {
             let j = j as usize;
@@ -158,9 +158,9 @@ fn the_verlet_skin_changes_only_round_off() {
             d < s * s
         };
         let mut beyond = 0;
-        for i in 0..a.particles.len() {
-            let mut la = a.neighbors.of(i).to_vec();
-            let mut lb = b.neighbors.of(i).to_vec();
+        for i in 0..a.sph.particles.len() {
+            let mut la = a.sph.neighbors.of(i).to_vec();
+            let mut lb = b.sph.neighbors.of(i).to_vec();
             la.sort_unstable();
             lb.sort_unstable();
             let listed = lb.len();
@@ -168,9 +168,9 @@ fn the_verlet_skin_changes_only_round_off() {
             beyond += listed - lb.len();
             assert_eq!(la, lb, "{contact}: particle {i}");
             for k in 0..2 {
-                let (xa, xb) = (a.particles.x[i][k], b.particles.x[i][k]);
+                let (xa, xb) = (a.sph.particles.x[i][k], b.sph.particles.x[i][k]);
                 assert!((xa - xb).abs() < 1e-12, "{contact}: x of {i}: {xa} {xb}");
-                let (va, vb) = (a.particles.v[i][k], b.particles.v[i][k]);
+                let (va, vb) = (a.sph.particles.v[i][k], b.sph.particles.v[i][k]);
                 assert!((va - vb).abs() < 1e-6, "{contact}: v of {i}: {va} {vb}");
             }
         }
@@ -281,7 +281,7 @@ fn density_diffusion_is_delta_h_c_times_the_laplacian_of_rho() {
 fn density_diffusion_stays_within_a_material() {
     let mut sim = Simulation::<2>::new(&load(&still_water(true))).unwrap();
     assert!(sim
-        .particles
+        .sph.particles
         .material
         .iter()
         .any(|m| *m != sim.sph.particles.material[0]));
