@@ -7,9 +7,9 @@
 
 use crate::contact::{walls::ContactParams, Contact};
 use crate::material::Failure;
+use crate::scenario::{Loaded, ScenarioError};
 use crate::strength::{self, StrengthState};
 use crate::system::{sph::SphSystem, System};
-use crate::scenario::{Loaded, ScenarioError};
 use crate::timing::{Lap, StageTimes};
 use rayon::prelude::*;
 

@@ -11,7 +11,11 @@ use std::collections::BTreeMap;
 
 /// The plateaus of every probe column (`series[0]` the times, then one series per column
 /// of `header`): "probe.NAME.COLUMN.plateau" with its start and end.
-pub fn plateau_metrics(header: &[String], series: &[Vec<f64>], metrics: &mut BTreeMap<String, f64>) {
+pub fn plateau_metrics(
+    header: &[String],
+    series: &[Vec<f64>],
+    metrics: &mut BTreeMap<String, f64>,
+) {
     let times = &series[0];
     for (c, name) in header.iter().enumerate().skip(1) {
         if let Some(pl) = longest_plateau(times, &series[c], 0.005, 5) {

@@ -118,7 +118,9 @@ fn run_dim<const D: usize>(
     let mut ctr = Counters::new(sc, probe_header.len());
     let mut walls = crate::contact::record::WallRecorder::open(&dir, &sim, opts.resume)?;
     let resumed = if opts.resume {
-        Some(resume::restore(&dir, &hash, &mut sim, &mut ctr, &mut walls)?)
+        Some(resume::restore(
+            &dir, &hash, &mut sim, &mut ctr, &mut walls,
+        )?)
     } else {
         None
     };

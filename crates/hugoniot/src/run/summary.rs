@@ -61,7 +61,13 @@ pub(super) fn finish<const D: usize>(
     let mean_nb = sim.sph.mean_neighbours();
     let mut metrics = BTreeMap::new();
     hel::plateau_metrics(&out.probe_header, &ctr.probe_series, &mut metrics);
-    hel::hel_metrics(sim, &out.probes, &sc.probes, &ctr.probe_series, &mut metrics);
+    hel::hel_metrics(
+        sim,
+        &out.probes,
+        &sc.probes,
+        &ctr.probe_series,
+        &mut metrics,
+    );
     let mut wall_radial = BTreeMap::new();
     out.walls.finish(sim, &mut metrics, &mut wall_radial)?;
     if sim.sph.sound_speed_floor_hits > 0 {

@@ -357,7 +357,12 @@ impl<const D: usize> System for SphSystem<D> {
 
     /// The particle whose CFL condition sets the stable step, and that step (s).
     fn limiting(&self, cfl: f64) -> (f64, usize) {
-        integrate::stable_dt(&self.particles, &self.rates, cfl, self.params.viscosity.beta)
+        integrate::stable_dt(
+            &self.particles,
+            &self.rates,
+            cfl,
+            self.params.viscosity.beta,
+        )
     }
 
     fn kick_drift(&mut self, dt: f64) {

@@ -38,7 +38,10 @@ fn one_loop_gives_pass_2_bit_for_bit_and_pass_1_to_round_off() {
     ];
     for (contact, text) in cases {
         let (mut fused, mut apart) = twins(&text, 1.5e-7);
-        assert!(fused.sph.set_fused_passes(true), "{contact}: the bar can fuse");
+        assert!(
+            fused.sph.set_fused_passes(true),
+            "{contact}: the bar can fuse"
+        );
         fused.evaluate();
         apart.evaluate();
         let (a, b) = (&fused.sph.rates, &apart.sph.rates);
@@ -122,7 +125,10 @@ fn fused_runs_keep_their_bits_across_threads_and_follow_the_two_passes() {
     );
     assert_eq!(one.sph.particles.v, two.sph.particles.v, "velocities");
     assert_eq!(one.sph.particles.e, two.sph.particles.e, "energies");
-    assert_eq!(one.sph.particles.stress_dev, two.sph.particles.stress_dev, "stress");
+    assert_eq!(
+        one.sph.particles.stress_dev, two.sph.particles.stress_dev,
+        "stress"
+    );
     assert_eq!(one.steps, apart.steps);
     // The impact is at 3.5 GPa: the fields are far from 0, and round-off stays round-off
     // over 300 steps.

@@ -213,9 +213,18 @@ fn mixed_runs_keep_their_bits_across_threads_and_instruction_sets() {
     let base = run(2, &text);
     force_isa(None);
     for (what, other) in [("2 threads", &two), ("baseline", &base)] {
-        assert_eq!(one.sph.particles.x, other.sph.particles.x, "{what}: positions");
-        assert_eq!(one.sph.particles.v, other.sph.particles.v, "{what}: velocities");
-        assert_eq!(one.sph.particles.e, other.sph.particles.e, "{what}: energies");
+        assert_eq!(
+            one.sph.particles.x, other.sph.particles.x,
+            "{what}: positions"
+        );
+        assert_eq!(
+            one.sph.particles.v, other.sph.particles.v,
+            "{what}: velocities"
+        );
+        assert_eq!(
+            one.sph.particles.e, other.sph.particles.e,
+            "{what}: energies"
+        );
         assert_eq!(
             one.sph.particles.stress_dev, other.sph.particles.stress_dev,
             "{what}: stress"

@@ -281,7 +281,8 @@ fn density_diffusion_is_delta_h_c_times_the_laplacian_of_rho() {
 fn density_diffusion_stays_within_a_material() {
     let mut sim = Simulation::<2>::new(&load(&still_water(true))).unwrap();
     assert!(sim
-        .sph.particles
+        .sph
+        .particles
         .material
         .iter()
         .any(|m| *m != sim.sph.particles.material[0]));

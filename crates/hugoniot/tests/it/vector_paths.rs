@@ -244,7 +244,8 @@ fn the_eos_of_each_particle_whatever_its_chunk() {
     }
     for isa in [Isa::Baseline, Isa::Avx2, Isa::Avx512] {
         force_isa(Some(isa));
-        sim.sph.particles
+        sim.sph
+            .particles
             .pressure
             .iter_mut()
             .for_each(|p| *p = f64::NAN);
