@@ -52,7 +52,7 @@ fn v1_in_mixed_precision_keeps_the_rankine_hugoniot_state() {
     };
     let m = impedance_match(&al, &al, 1000.0);
     let mut sim = Simulation::<1>::new(&loaded).unwrap();
-    let p0 = hugoniot::diagnostics::momentum(&sim.particles)[0];
+    let p0 = hugoniot::diagnostics::momentum(&sim.sph.particles)[0];
     for t in [1e-6, 5e-6, 8e-6] {
         advance_to(&mut sim, t);
         let s = shock_in_body(&sim, 1, f64::INFINITY, 10.0 * h, 1e-3);
@@ -70,7 +70,7 @@ fn v1_in_mixed_precision_keeps_the_rankine_hugoniot_state() {
         assert!(eu.abs() < 1e-3, "velocity off by {:.4}% at {t}", eu * 100.0);
     }
     // Momentum to the round-off of the f32 pair sums (the f64 passes: 1e-12).
-    let p1 = hugoniot::diagnostics::momentum(&sim.particles)[0];
+    let p1 = hugoniot::diagnostics::momentum(&sim.sph.particles)[0];
     let dp = (p1 - p0).abs() / p0.abs();
     println!("mixed: momentum drift {dp:.2e}");
     assert!(dp < 1e-6, "momentum drift {dp:e}");
@@ -103,11 +103,11 @@ fn rates_against_double(text: &str, mirror: bool) {
         s
     };
     let (mut double, mut single) = (make(), make());
-    assert_eq!(double.particles.x, single.particles.x);
-    single.params.mixed = true;
+    assert_eq!(double.sph.particles.x, single.sph.particles.x);
+    single.sph.params.mixed = true;
     double.evaluate();
     single.evaluate();
-    let (a, b) = (&double.rates, &single.rates);
+    let (a, b) = (&double.sph.rates, &single.sph.rates);
     let cases = [
         ("acc", worst(&flat(&a.acc), &flat(&b.acc))),
         ("de", worst(&a.de, &b.de)),
@@ -172,10 +172,10 @@ fn mixed_rates_in_3d_are_the_double_ones_to_single_precision_round_off() {
         s
     };
     let (mut double, mut single) = (make(), make());
-    single.params.mixed = true;
+    single.sph.params.mixed = true;
     double.evaluate();
     single.evaluate();
-    let (a, b) = (&double.rates, &single.rates);
+    let (a, b) = (&double.sph.rates, &single.sph.rates);
     for (what, w) in [
         ("acc", worst(&flat(&a.acc), &flat(&b.acc))),
         ("de", worst(&a.de, &b.de)),
@@ -213,19 +213,28 @@ fn mixed_runs_keep_their_bits_across_threads_and_instruction_sets() {
     let base = run(2, &text);
     force_isa(None);
     for (what, other) in [("2 threads", &two), ("baseline", &base)] {
-        assert_eq!(one.particles.x, other.particles.x, "{what}: positions");
-        assert_eq!(one.particles.v, other.particles.v, "{what}: velocities");
-        assert_eq!(one.particles.e, other.particles.e, "{what}: energies");
         assert_eq!(
-            one.particles.stress_dev, other.particles.stress_dev,
+            one.sph.particles.x, other.sph.particles.x,
+            "{what}: positions"
+        );
+        assert_eq!(
+            one.sph.particles.v, other.sph.particles.v,
+            "{what}: velocities"
+        );
+        assert_eq!(
+            one.sph.particles.e, other.sph.particles.e,
+            "{what}: energies"
+        );
+        assert_eq!(
+            one.sph.particles.stress_dev, other.sph.particles.stress_dev,
             "{what}: stress"
         );
     }
     let double = run(2, &bars());
-    let dv = worst(&flat(&double.particles.v), &flat(&one.particles.v));
+    let dv = worst(&flat(&double.sph.particles.v), &flat(&one.sph.particles.v));
     let ds = worst(
-        &flat(&double.particles.stress_dev),
-        &flat(&one.particles.stress_dev),
+        &flat(&double.sph.particles.stress_dev),
+        &flat(&one.sph.particles.stress_dev),
     );
     println!(
         "mixed against double after {} steps: v {dv:.1e}, S {ds:.1e}",
