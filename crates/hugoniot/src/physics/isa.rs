@@ -62,6 +62,35 @@ fn widest() -> Isa {
     Isa::Baseline
 }
 
+/// The first CPU feature that `isa` needs and this CPU lacks (None: the CPU runs it).
+pub fn missing_feature(isa: Isa) -> Option<&'static str> {
+    #[cfg(target_arch = "x86_64")]
+    {
+        let need: &[&'static str] = match isa {
+            Isa::Baseline => &[],
+            Isa::Avx2 => &["avx2"],
+            Isa::Avx512 => &["avx512f", "avx512dq", "avx512vl", "avx2"],
+        };
+        need.iter().copied().find(|f| {
+            !match *f {
+                "avx2" => std::arch::is_x86_feature_detected!("avx2"),
+                "avx512f" => std::arch::is_x86_feature_detected!("avx512f"),
+                "avx512dq" => std::arch::is_x86_feature_detected!("avx512dq"),
+                _ => std::arch::is_x86_feature_detected!("avx512vl"),
+            }
+        })
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    match isa {
+        Isa::Baseline => None,
+        Isa::Avx2 => Some("avx2"),
+        Isa::Avx512 => Some("avx512f"),
+    }
+}
+
+/// Every instruction set, in increasing width.
+pub const ALL: [Isa; 3] = [Isa::Baseline, Isa::Avx2, Isa::Avx512];
+
 /// 0: no override; else 1 + the rank of the forced set.
 static FORCED: AtomicU8 = AtomicU8::new(0);
 

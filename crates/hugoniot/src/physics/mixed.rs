@@ -994,6 +994,7 @@ pub fn momentum_energy<const D: usize>(
     rates: &mut Rates<D>,
 ) {
     check_supported(prm);
+    super::reference::offer(p, nl, prm, rates);
     let walls = rates.wall_ghost_start != usize::MAX;
     match (prm.gradient_correction, prm.strength, walls) {
         (false, false, false) => pass2_run::<D, false, false, false>(p, nl, prm, rates),

@@ -22,6 +22,8 @@ pub mod momentum_energy;
 #[cfg(target_arch = "x86_64")]
 mod momentum_energy_avx512;
 pub mod monaghan_viscosity;
+#[doc(hidden)]
+pub mod reference;
 pub mod scratch;
 
 use crate::kernel::Kernel;

@@ -39,6 +39,7 @@ pub fn momentum_energy<const D: usize>(
     prm: &SphParams,
     rates: &mut Rates<D>,
 ) {
+    super::reference::offer(p, nl, prm, rates);
     match (prm.gradient_correction, prm.strength) {
         (false, false) => run::<D, false, false, false, false>(p, nl, prm, rates),
         (false, true) => run::<D, false, true, false, false>(p, nl, prm, rates),
@@ -78,6 +79,7 @@ pub fn fused_passes<const D: usize>(
         can_fuse(prm),
         "fused passes asked for where pass 2 reads pass 1"
     );
+    super::reference::offer(p, nl, prm, rates);
     match (prm.strength, prm.xsph != 0.0) {
         (false, false) => run::<D, false, false, true, false>(p, nl, prm, rates),
         (false, true) => run::<D, false, false, true, true>(p, nl, prm, rates),

@@ -11,6 +11,7 @@ mod impedance_mismatch;
 mod mixed_precision;
 mod plate_impact_1d;
 mod plate_impact_multid;
+mod reference_passes;
 mod resume;
 mod rubber_rings;
 mod run_outputs;

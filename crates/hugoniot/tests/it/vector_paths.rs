@@ -4,10 +4,44 @@
 //! each run on every path the CPU has, must write the same history and energy error.
 
 use crate::common::load;
-use hugoniot::physics::isa::{force_isa, Isa};
+use hugoniot::physics::isa::{force_isa, missing_feature, Isa, ALL};
 use hugoniot::run::{run, RunOptions};
 
-const IMPACT: &str = r#"
+/// The instruction sets this CPU runs, each once, in increasing width; prints which ran and
+/// which could not (and why), so that a path the CPU lacks is never counted as tested.
+/// `test` names the caller in what it prints.
+pub(crate) fn paths(test: &str) -> Vec<Isa> {
+    let mut ran = Vec::new();
+    for isa in ALL {
+        match missing_feature(isa) {
+            None => {
+                println!("{test}: {}: run", isa.name());
+                ran.push(isa);
+            }
+            Some(f) => println!("{test}: {}: not run (CPU lacks {f})", isa.name()),
+        }
+    }
+    assert_eq!(
+        ran.first(),
+        Some(&Isa::Baseline),
+        "the baseline always runs"
+    );
+    ran
+}
+
+/// What `force_isa` gives must be what was asked for (a path asked for and silently
+/// replaced by a narrower one would test that one twice).
+fn force(isa: Isa) {
+    force_isa(Some(isa));
+    assert_eq!(
+        hugoniot::physics::isa::isa(),
+        isa,
+        "{} not in force",
+        isa.name()
+    );
+}
+
+pub(crate) const IMPACT: &str = r#"
 title = "sphere on plate"
 dimension = 3
 [time]
@@ -78,7 +112,7 @@ fn run_on(text: &str, isa: Isa) -> (String, String, u64) {
         output: Some(dir.path().to_path_buf()),
         ..Default::default()
     };
-    force_isa(Some(isa));
+    force(isa);
     let s = run(&load(text), &opts, &mut |_| {}).unwrap();
     force_isa(None);
     let read = |f: &str| std::fs::read_to_string(dir.path().join(f)).unwrap_or_default();
@@ -91,7 +125,7 @@ fn run_on(text: &str, isa: Isa) -> (String, String, u64) {
 
 /// A 2D steel bar on a mirror wall with XSPH and the gradient correction (the kernel sums
 /// of pass 1, and pass 2's sums over the wall's ghosts).
-const BAR_2D: &str = r#"
+pub(crate) const BAR_2D: &str = r#"
 title = "2D bar on a mirror wall"
 dimension = 2
 [time]
@@ -161,6 +195,7 @@ directory = "unused"
 #[test]
 fn every_vector_path_gives_the_same_bits() {
     let bar_fused = BAR_2D.replace("gradient_correction = true", "gradient_correction = false");
+    let isas = paths("every_vector_path_gives_the_same_bits");
     for (name, text) in [
         ("impact", IMPACT),
         ("bird", BIRD),
@@ -170,7 +205,7 @@ fn every_vector_path_gives_the_same_bits() {
     ] {
         let base = run_on(text, Isa::Baseline);
         assert!(base.0.lines().count() > 3, "{name}: no history");
-        for isa in [Isa::Avx2, Isa::Avx512] {
+        for &isa in &isas[1..] {
             let other = run_on(text, isa);
             assert!(
                 other.0 == base.0,
@@ -242,8 +277,8 @@ fn the_eos_of_each_particle_whatever_its_chunk() {
         sim.particles.rho[i] = m.density * (0.8 + 0.6 * (0.37 * k).sin().abs());
         sim.particles.e[i] = 2e5 * (0.71 * k).cos();
     }
-    for isa in [Isa::Baseline, Isa::Avx2, Isa::Avx512] {
-        force_isa(Some(isa));
+    for isa in paths("the_eos_of_each_particle_whatever_its_chunk") {
+        force(isa);
         sim.particles
             .pressure
             .iter_mut()
