@@ -28,6 +28,7 @@ pub mod physics;
 pub mod run;
 pub mod scenario;
 pub mod setup;
+pub mod simd;
 pub mod simulation;
 pub mod strength;
 pub mod timing;

@@ -8,18 +8,16 @@
 
 use crate::kernel::SUPPORT;
 // The mask of a row runs over whole vectors of this many candidates.
-use crate::physics::isa::LANES;
-use crate::physics::scratch::Pooled;
+use crate::simd::isa::LANES;
+use crate::simd::scratch::Pooled;
 use rayon::prelude::*;
 
 #[cfg(target_arch = "x86_64")]
-mod pick;
-#[cfg(target_arch = "x86_64")]
-mod pick_avx2;
+use crate::simd::{pick_avx2, pick_avx512};
 mod refresh;
 
-/// Which packed pick the search and the skin's filter use, if any: `pick` (AVX-512
-/// compress) or `pick_avx2` (a byte shuffle), by the instruction set the pair loops use
+/// Which packed pick the search and the skin's filter use, if any: `simd::pick_avx512` (AVX-512
+/// compress) or `simd::pick_avx2` (a byte shuffle), by the instruction set the pair loops use
 /// (`HUGONIOT_SIMD` narrows it for both), where the CPU counts bits. Otherwise the portable
 /// path: a byte mask, then a branch-free pick.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -35,7 +33,7 @@ enum Pick {
 fn packed_pick() -> Pick {
     #[cfg(target_arch = "x86_64")]
     {
-        use crate::physics::isa::{isa, Isa};
+        use crate::simd::isa::{isa, Isa};
         if !std::arch::is_x86_feature_detected!("popcnt") {
             return Pick::Portable;
         }
@@ -899,7 +897,9 @@ impl NeighborList {
                     // candidates.n <= x.len(), h.len(), and D x.len() < 2^31.
                     unsafe {
                         match packed {
-                            Pick::Avx512 => pick::near::<D>(&x[i], h[i], delta, x, h, cand, idx),
+                            Pick::Avx512 => {
+                                pick_avx512::near::<D>(&x[i], h[i], delta, x, h, cand, idx)
+                            }
                             _ => pick_avx2::near::<D>(&x[i], h[i], delta, x, h, cand, idx),
                         }
                     };
@@ -1025,7 +1025,9 @@ impl<'a, const D: usize> Rows<'a, D> {
             // index `members`, and the columns are longer still.
             Pick::Avx512 => {
                 unsafe {
-                    pick::rows::<D>(&xi, hi, delta, pos, hs, members, &rc.ranges, i as u32, idx)
+                    pick_avx512::rows::<D>(
+                        &xi, hi, delta, pos, hs, members, &rc.ranges, i as u32, idx,
+                    )
                 };
                 return;
             }
@@ -1096,7 +1098,7 @@ fn mask<const D: usize>(
     }
 }
 
-crate::physics::isa::lane_dispatch! {
+crate::simd::isa::lane_dispatch! {
     fn mask_isa<const D: usize>(
         xi: &[f64; D],
         hi: f64,
@@ -1262,7 +1264,7 @@ fn near<const D: usize>(
     }
 }
 
-crate::physics::isa::lane_dispatch! {
+crate::simd::isa::lane_dispatch! {
     fn near_isa<const D: usize>(
         xi: &[f64; D],
         hi: f64,
@@ -1560,7 +1562,7 @@ mod tests {
     /// same lists, in a search and through the skin's filter, with ghosts.
     #[test]
     fn every_instruction_set_picks_the_same_lists() {
-        use crate::physics::isa::{force_isa, Isa};
+        use crate::simd::isa::{force_isa, Isa};
         fn lists<const D: usize>(isa: Isa) -> Vec<NeighborList> {
             force_isa(Some(isa));
             let (n, ghosts) = (700, 150);
@@ -1594,7 +1596,7 @@ mod tests {
     /// instruction set.
     #[test]
     fn a_far_flung_particle_gives_a_sparse_grid_and_the_same_lists() {
-        use crate::physics::isa::{force_isa, Isa};
+        use crate::simd::isa::{force_isa, Isa};
         // Far along the first axis (few columns of cells), or along the diagonal (in 2D and
         // 3D, too many columns as well: a binary search over all the keys).
         fn run<const D: usize>(diagonal: bool) {

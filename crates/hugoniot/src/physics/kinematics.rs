@@ -1,13 +1,13 @@
 //! Pass 1: correction matrix, density rate, velocity gradient, XSPH.
 
-use super::isa::{lane_dispatch, LANES};
 use super::momentum_energy::CHUNK;
-use super::scratch::Pooled;
 use super::{Rates, SphParams};
 use crate::kernel::Kernel;
 use crate::math::{identity, invert, Matrix};
 use crate::neighbors::NeighborList;
 use crate::particles::Particles;
+use crate::simd::isa::{lane_dispatch, LANES};
+use crate::simd::scratch::Pooled;
 use rayon::iter::Either;
 use rayon::prelude::*;
 
@@ -68,7 +68,7 @@ pub fn kinematics<const D: usize>(
             .min(p.rho.len());
     // The cubic spline in 2D and 3D on AVX-512: the pair loop in registers (see
     // `kinematics_avx512`; the same bits). Its gathers take i32 offsets.
-    let cubic_wide = !dd && super::isa::cubic_avx512(&k, D) && D * bound < i32::MAX as usize;
+    let cubic_wide = !dd && super::cubic_avx512(&k, D) && D * bound < i32::MAX as usize;
     let mut buffer = std::mem::take(&mut rates.neighbour_scalars);
     let rec = super::pack_scalars(p, bound, !cubic_wide, &mut buffer);
     let src = Src {
@@ -268,9 +268,17 @@ pub(super) unsafe fn differences<const D: usize>(
     let (dx, dv) = out;
     let len = idx.len().min(CHUNK);
     #[cfg(target_arch = "x86_64")]
-    let moved = if len > 0 && super::isa::isa() != super::isa::Isa::Baseline {
+    let moved = if len > 0 && crate::simd::isa::isa() != crate::simd::isa::Isa::Baseline {
         // SAFETY: AVX2 (the instruction set in use has it); the caller's bounds.
-        super::gather_avx2::differences::<D>(idx, largest, &xi, &vi, x, v, (&mut *dx, &mut *dv))
+        crate::simd::gather_avx2::differences::<D>(
+            idx,
+            largest,
+            &xi,
+            &vi,
+            x,
+            v,
+            (&mut *dx, &mut *dv),
+        )
     } else {
         0
     };
@@ -405,7 +413,7 @@ fn kernel_lanes<const D: usize, const GC: bool, const WS: bool>(
         // is the records' length.
         unsafe {
             let out = (&mut ln.h, &mut ln.m, &mut ln.rho);
-            super::gather_avx2::scalars_pass1(idx, src.rec, o.h, out)
+            crate::simd::gather_avx2::scalars_pass1(idx, src.rec, o.h, out)
         }
     };
     #[cfg(not(target_arch = "x86_64"))]

@@ -7,7 +7,7 @@
 //! `shape_of`, element by element, and pair q of a list goes to partial sum q mod 8 as
 //! there: the same bits (test `vector_paths`).
 
-use super::avx512::{cubic_pieces, distance, live, pair_differences};
+use crate::simd::avx512::{cubic_pieces, distance, live, pair_differences};
 use super::kinematics::{Own, Src};
 use crate::kernel::Kernel;
 use std::arch::x86_64::*;

@@ -30,12 +30,13 @@
 //! kernels other than the cubic spline, summation density, XSPH, the artificial stress,
 //! density diffusion and the viscosity switch.
 
-use super::isa::lane_dispatch;
 use super::momentum_energy::{comp, stress_block, CHUNK};
-use super::scratch::Pooled;
 use super::{Rates, SphParams};
 use crate::neighbors::NeighborList;
 use crate::particles::Particles;
+use crate::simd::denormals::FlushDenormals;
+use crate::simd::isa::lane_dispatch;
+use crate::simd::scratch::Pooled;
 use rayon::prelude::*;
 
 type T = f32;
@@ -63,54 +64,6 @@ type Line = [f64; 8];
 const W: usize = 8;
 
 const _: () = assert!(CHUNK.is_multiple_of(W) && W == 8);
-
-/// Denormal f32 flushed to zero (the MXCSR's flush-to-zero and denormals-are-zero bits)
-/// on this thread while the value lives, the thread's setting restored when it is
-/// dropped. The passes hold one for each of rayon's pieces of work (`for_each_init`: the
-/// particles of a piece run in sequence, no other work runs on the thread meanwhile).
-///
-/// Where velocity differences are tiny (ahead of a wave), products such as mu^2 can fall
-/// below 1e-38, into the denormals, whose arithmetic is slow: without the flush impact-3d
-/// ran 6% slower on Zen 3. A value that small is zero for every purpose here (the largest pair terms are
-/// 1e40 times larger); flushing it changes nothing else, on every thread alike, so the
-/// bits still do not depend on the thread count or the instruction set. (Compiled code
-/// assumes IEEE denormals only in its constants, which here are far from denormal.)
-struct FlushDenormals(#[allow(dead_code)] u32);
-
-impl FlushDenormals {
-    /// The MXCSR's FTZ (bit 15) and DAZ (bit 6).
-    const BITS: u32 = 0x8040;
-
-    fn on() -> Self {
-        #[cfg(target_arch = "x86_64")]
-        {
-            let mut old = 0u32;
-            // SAFETY: stmxcsr stores the 4-byte MXCSR at the address given, a local u32.
-            unsafe {
-                std::arch::asm!("stmxcsr [{}]", in(reg) &mut old, options(nostack, preserves_flags))
-            };
-            let new = old | Self::BITS;
-            // SAFETY: ldmxcsr loads the MXCSR from a valid u32; the bits set are FTZ and
-            // DAZ only (no exception unmasked, the rounding mode as it was).
-            unsafe {
-                std::arch::asm!("ldmxcsr [{}]", in(reg) &new, options(nostack, readonly, preserves_flags))
-            };
-            FlushDenormals(old)
-        }
-        #[cfg(not(target_arch = "x86_64"))]
-        FlushDenormals(0)
-    }
-}
-
-impl Drop for FlushDenormals {
-    fn drop(&mut self) {
-        #[cfg(target_arch = "x86_64")]
-        // SAFETY: the MXCSR as it was before `on` (a valid value read from it).
-        unsafe {
-            std::arch::asm!("ldmxcsr [{}]", in(reg) &self.0, options(nostack, readonly, preserves_flags))
-        };
-    }
-}
 
 /// `len` lanes rounded up to whole vectors (W). The lane loops run over all of them: a
 /// scalar loop for the last len mod 8 pairs took 13% of the pair terms' time. The lanes
@@ -321,7 +274,7 @@ unsafe fn transpose_rows(idx: &[u32], rows: &[Row], out: &mut [Lane; 16]) -> usi
 unsafe fn row_lanes(idx: &[u32], rows: &[Row], out: &mut [Lane; 16]) {
     let len = idx.len().min(CHUNK);
     #[cfg(target_arch = "x86_64")]
-    let done = if super::isa::isa() == super::isa::Isa::Baseline {
+    let done = if crate::simd::isa::isa() == crate::simd::isa::Isa::Baseline {
         0
     } else {
         // SAFETY: AVX2 (the instruction set in use has it); the caller's bounds.
@@ -353,7 +306,7 @@ fn line_lanes<const D: usize>(
     let (dx, dv, s) = out;
     #[cfg(target_arch = "x86_64")]
     // SAFETY: AVX2 (the instruction set in use has it); every index below lines.len().
-    let done = if super::isa::isa() == super::isa::Isa::Baseline {
+    let done = if crate::simd::isa::isa() == crate::simd::isa::Isa::Baseline {
         0
     } else {
         unsafe { transpose_lines::<D>(idx, lines, o, (&mut *dx, &mut *dv, &mut *s)) }
@@ -387,7 +340,7 @@ unsafe fn transpose_lines<const D: usize>(
     o: &Own<D>,
     out: (&mut [Lane; D], &mut [Lane; D], &mut [Lane; 16]),
 ) -> usize {
-    use super::gather_avx2::transpose4;
+    use crate::simd::gather_avx2::transpose4;
     use std::arch::x86_64::*;
     let (dx, dv, s) = out;
     let n = idx.len().min(CHUNK);
@@ -444,9 +397,17 @@ unsafe fn differences<const D: usize>(
     let (dx, dv) = out;
     let len = idx.len().min(CHUNK);
     #[cfg(target_arch = "x86_64")]
-    let done = if len > 0 && super::isa::isa() != super::isa::Isa::Baseline {
+    let done = if len > 0 && crate::simd::isa::isa() != crate::simd::isa::Isa::Baseline {
         // SAFETY: AVX2 (the instruction set in use has it); the caller's bounds.
-        super::gather_avx2::differences_f32::<D>(idx, largest, &xi, &vi, x, v, (&mut *dx, &mut *dv))
+        crate::simd::gather_avx2::differences_f32::<D>(
+            idx,
+            largest,
+            &xi,
+            &vi,
+            x,
+            v,
+            (&mut *dx, &mut *dv),
+        )
     } else {
         0
     };
@@ -1159,10 +1120,10 @@ mod tests {
         }
         let idx: Vec<u32> = (0..61).map(|q| (q * 37 % n) as u32).collect();
         for isa in [
-            super::super::isa::Isa::Baseline,
-            super::super::isa::Isa::Avx2,
+            crate::simd::isa::Isa::Baseline,
+            crate::simd::isa::Isa::Avx2,
         ] {
-            super::super::isa::force_isa(Some(isa));
+            crate::simd::isa::force_isa(Some(isa));
             let mut out = Box::new([[-1.0; CHUNK]; 16]);
             // SAFETY: indices below n.
             unsafe { row_lanes(&idx, rows, &mut out) };
@@ -1173,7 +1134,7 @@ mod tests {
                 }
             }
         }
-        super::super::isa::force_isa(None);
+        crate::simd::isa::force_isa(None);
     }
 
     /// Pass 1's lines into lanes, in 1D, 2D and 3D: the differences rounded from f64, the
@@ -1209,10 +1170,10 @@ mod tests {
             };
             let idx: Vec<u32> = (0..61).map(|q| (q * 37 % n) as u32).collect();
             for isa in [
-                super::super::isa::Isa::Baseline,
-                super::super::isa::Isa::Avx2,
+                crate::simd::isa::Isa::Baseline,
+                crate::simd::isa::Isa::Avx2,
             ] {
-                super::super::isa::force_isa(Some(isa));
+                crate::simd::isa::force_isa(Some(isa));
                 let mut dx = Box::new([[-1.0; CHUNK]; D]);
                 let mut dv = Box::new([[-1.0; CHUNK]; D]);
                 let mut s = Box::new([[-1.0; CHUNK]; 16]);
@@ -1234,7 +1195,7 @@ mod tests {
                     );
                 }
             }
-            super::super::isa::force_isa(None);
+            crate::simd::isa::force_isa(None);
         }
         check::<1>();
         check::<2>();

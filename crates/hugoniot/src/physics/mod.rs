@@ -9,11 +9,6 @@
 //! order, so any thread count gives the same bits.
 
 pub mod artificial_stress;
-#[cfg(target_arch = "x86_64")]
-pub(crate) mod avx512;
-#[cfg(target_arch = "x86_64")]
-mod gather_avx2;
-pub mod isa;
 pub mod kinematics;
 #[cfg(target_arch = "x86_64")]
 mod kinematics_avx512;
@@ -24,7 +19,10 @@ mod momentum_energy_avx512;
 pub mod monaghan_viscosity;
 #[doc(hidden)]
 pub mod reference;
-pub mod scratch;
+
+/// The instruction-set dispatch, now `crate::simd::isa`, under its old path (the EOS's
+/// lanes, the bench and the tests name it here).
+pub use crate::simd::isa;
 
 use crate::kernel::Kernel;
 use crate::math::{Matrix, Vector};
@@ -146,7 +144,8 @@ pub(crate) fn pack_scalars<'a, const D: usize>(
     lanes: bool,
     out: &'a mut Vec<f64>,
 ) -> &'a [[f64; 4]] {
-    let vector = isa::isa() != isa::Isa::Baseline && cfg!(target_arch = "x86_64");
+    let vector =
+        crate::simd::isa::isa() != crate::simd::isa::Isa::Baseline && cfg!(target_arch = "x86_64");
     let arrays = [p.h.len(), p.sound_speed.len(), p.rho.len(), p.mass.len()];
     if !(lanes && vector) || arrays.iter().any(|&a| a < len) {
         return &[];
@@ -165,4 +164,14 @@ pub(crate) fn pack_scalars<'a, const D: usize>(
         .enumerate()
         .for_each(|(j, r)| *r = [h[j], c[j], rho[j], m[j]]);
     rec
+}
+
+/// Whether the pair loops written in AVX-512 intrinsics (`kinematics_avx512`,
+/// `momentum_energy_avx512`: the cubic spline in 2D and 3D) serve a kernel in `dim`
+/// dimensions: the instruction set in use is AVX-512 (x86-64 only).
+pub(crate) fn cubic_avx512(k: &crate::kernel::Kernel, dim: usize) -> bool {
+    cfg!(target_arch = "x86_64")
+        && crate::simd::isa::isa() == crate::simd::isa::Isa::Avx512
+        && k.kind == crate::scenario::KernelKind::CubicSpline
+        && (dim == 2 || dim == 3)
 }

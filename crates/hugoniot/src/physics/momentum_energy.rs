@@ -1,18 +1,18 @@
 //! Pass 2: acceleration and energy rate (PHYSICS.md section 2, seed 000 eq. 12-15).
 
-use super::isa::{lane_dispatch, LANES};
 use super::monaghan_viscosity::pi_ij_inv;
-use super::scratch::Pooled;
 use super::{Rates, SphParams};
 use crate::kernel::Kernel;
 /// The component of sigma (or L) stored as [xx, yy, zz, xy, yz, zx] at row a, column b.
 pub(super) use crate::math::sym_index as comp;
 use crate::neighbors::NeighborList;
 use crate::particles::Particles;
+use crate::simd::isa::{lane_dispatch, LANES};
+use crate::simd::scratch::Pooled;
 use rayon::prelude::*;
 
 /// Neighbours per chunk of the pair loop (see `momentum_energy`).
-pub(crate) const CHUNK: usize = 64;
+pub(crate) use crate::simd::CHUNK;
 
 /// For every owned particle i:
 ///
@@ -170,7 +170,7 @@ unsafe fn gather<const D: usize, const GC: bool, const STR: bool>(
             &mut ln.rho,
             &mut ln.m,
         );
-        super::gather_avx2::scalars(idx, src.rec, own, out)
+        crate::simd::gather_avx2::scalars(idx, src.rec, own, out)
     };
     #[cfg(not(target_arch = "x86_64"))]
     let packed = 0;
@@ -192,15 +192,17 @@ unsafe fn gather<const D: usize, const GC: bool, const STR: bool>(
     // The stress and the correction of whole groups of four neighbours as vectors where
     // AVX2 is at hand (`gather_avx2`: the same values), the rest one by one.
     #[cfg(target_arch = "x86_64")]
-    let done =
-        if (STR || GC) && (D == 2 || D == 3) && super::isa::isa() != super::isa::Isa::Baseline {
-            // SAFETY: AVX2 (the instruction set in use has it); indices below src.bound.
-            super::gather_avx2::stress_and_correction::<D, GC, STR>(
-                idx, src.s, src.p, src.l, &mut ln.s, &mut ln.l,
-            )
-        } else {
-            0
-        };
+    let done = if (STR || GC)
+        && (D == 2 || D == 3)
+        && crate::simd::isa::isa() != crate::simd::isa::Isa::Baseline
+    {
+        // SAFETY: AVX2 (the instruction set in use has it); indices below src.bound.
+        crate::simd::gather_avx2::stress_and_correction::<D, GC, STR>(
+            idx, src.s, src.p, src.l, &mut ln.s, &mut ln.l,
+        )
+    } else {
+        0
+    };
     #[cfg(not(target_arch = "x86_64"))]
     let done = 0;
     if STR {
@@ -641,7 +643,7 @@ fn run<const D: usize, const GC: bool, const STR: bool, const KIN: bool, const X
     // stress: the pair loop in registers (see `momentum_energy_avx512`; the same bits). Its
     // gathers take i32 offsets.
     let cubic_wide = !KIN
-        && super::isa::cubic_avx512(&k, D)
+        && super::cubic_avx512(&k, D)
         && !switched
         && prm.artificial_stress.is_none()
         && 9 * bound < i32::MAX as usize;

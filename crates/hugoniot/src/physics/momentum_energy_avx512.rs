@@ -9,9 +9,9 @@
 //! sum q mod 8 as there, and the wall sums run pair by pair in list order: the same bits
 //! (test `vector_paths`).
 
-use super::avx512::{cubic_pieces, distance, live, pair_differences};
 use super::momentum_energy::{comp, Own, Src};
 use crate::kernel::Kernel;
+use crate::simd::avx512::{cubic_pieces, distance, live, pair_differences};
 use std::arch::x86_64::*;
 
 /// What one particle's list gives: the partial sums of the acceleration and of the energy

@@ -16,13 +16,13 @@
 use std::arch::x86_64::*;
 
 /// One value's lanes of a chunk of neighbours.
-type Lane = [f64; super::momentum_energy::CHUNK];
+type Lane = [f64; super::CHUNK];
 
 /// Columns r0..r3 (four neighbours' rows of four) turned into rows: out[m] holds
 /// component m of the four, in the order of the neighbours.
 #[inline]
 #[target_feature(enable = "avx2,avx")]
-pub(super) unsafe fn transpose4(r: [__m256d; 4]) -> [__m256d; 4] {
+pub(crate) unsafe fn transpose4(r: [__m256d; 4]) -> [__m256d; 4] {
     let t0 = _mm256_unpacklo_pd(r[0], r[1]);
     let t1 = _mm256_unpackhi_pd(r[0], r[1]);
     let t2 = _mm256_unpacklo_pd(r[2], r[3]);
@@ -46,7 +46,7 @@ pub(super) unsafe fn transpose4(r: [__m256d; 4]) -> [__m256d; 4] {
 /// `l` where the flags read them.
 #[inline]
 #[target_feature(enable = "avx2,avx")]
-pub(super) unsafe fn stress_and_correction<const D: usize, const GC: bool, const STR: bool>(
+pub(crate) unsafe fn stress_and_correction<const D: usize, const GC: bool, const STR: bool>(
     idx: &[u32],
     s: &[[f64; 6]],
     p: &[f64],
@@ -55,7 +55,7 @@ pub(super) unsafe fn stress_and_correction<const D: usize, const GC: bool, const
     ll: &mut [Lane; 9],
 ) -> usize {
     debug_assert!(D == 2 || D == 3);
-    let whole = idx.len().min(super::momentum_energy::CHUNK) / 4 * 4;
+    let whole = idx.len().min(super::CHUNK) / 4 * 4;
     for q in (0..whole).step_by(4) {
         let j: [usize; 4] = std::array::from_fn(|k| *idx.get_unchecked(q + k) as usize);
         if STR {
@@ -113,7 +113,7 @@ pub(super) unsafe fn stress_and_correction<const D: usize, const GC: bool, const
 /// their bound check), and below the length of `x` and `v`.
 #[inline]
 #[target_feature(enable = "avx2,avx")]
-pub(super) unsafe fn differences<const D: usize>(
+pub(crate) unsafe fn differences<const D: usize>(
     idx: &[u32],
     largest: usize,
     ox: &[f64; D],
@@ -123,7 +123,7 @@ pub(super) unsafe fn differences<const D: usize>(
     out: (&mut [Lane; D], &mut [Lane; D]),
 ) -> usize {
     let (dx, dv) = out;
-    let idx = &idx[..idx.len().min(super::momentum_energy::CHUNK)];
+    let idx = &idx[..idx.len().min(super::CHUNK)];
     let whole = whole_groups::<D>(idx, largest, x.len().min(v.len()));
     if whole == 0 {
         return 0;
@@ -176,7 +176,7 @@ fn vector_loads_fit<const D: usize>(largest: usize, len: usize) -> bool {
 /// As `differences`.
 #[inline]
 #[target_feature(enable = "avx2,avx")]
-pub(super) unsafe fn differences_f32<const D: usize>(
+pub(crate) unsafe fn differences_f32<const D: usize>(
     idx: &[u32],
     largest: usize,
     ox: &[f64; D],
@@ -184,13 +184,13 @@ pub(super) unsafe fn differences_f32<const D: usize>(
     x: &[[f64; D]],
     v: &[[f64; D]],
     out: (
-        &mut [[f32; super::momentum_energy::CHUNK]; D],
-        &mut [[f32; super::momentum_energy::CHUNK]; D],
+        &mut [[f32; super::CHUNK]; D],
+        &mut [[f32; super::CHUNK]; D],
     ),
 ) -> usize {
-    const { assert!(super::momentum_energy::CHUNK.is_multiple_of(4)) };
+    const { assert!(super::CHUNK.is_multiple_of(4)) };
     let (dx, dv) = out;
-    let idx = &idx[..idx.len().min(super::momentum_energy::CHUNK)];
+    let idx = &idx[..idx.len().min(super::CHUNK)];
     let n = idx.len();
     if n == 0 || !vector_loads_fit::<D>(largest, x.len().min(v.len())) {
         return 0;
@@ -246,14 +246,14 @@ unsafe fn component_lanes<const D: usize>(base: *const f64, j: &[usize; 4]) -> [
 /// AVX2; every index of `idx` below `rec.len()`.
 #[inline]
 #[target_feature(enable = "avx2,avx")]
-pub(super) unsafe fn scalars(
+pub(crate) unsafe fn scalars(
     idx: &[u32],
     rec: &[[f64; 4]],
     own: [f64; 3],
     out: (&mut Lane, &mut Lane, &mut Lane, &mut Lane, &mut Lane),
 ) -> usize {
     let (h, c, rho_bar, rho, m) = out;
-    let idx = &idx[..idx.len().min(super::momentum_energy::CHUNK)];
+    let idx = &idx[..idx.len().min(super::CHUNK)];
     let whole = idx.len() / 4 * 4;
     let half = _mm256_set1_pd(0.5);
     let (oh, oc, orho) = (
@@ -296,14 +296,14 @@ unsafe fn record_lanes(rec: &[[f64; 4]], idx: &[u32], q: usize) -> [__m256d; 4] 
 /// AVX2; every index of `idx` below `rec.len()`.
 #[inline]
 #[target_feature(enable = "avx2,avx")]
-pub(super) unsafe fn scalars_pass1(
+pub(crate) unsafe fn scalars_pass1(
     idx: &[u32],
     rec: &[[f64; 4]],
     own_h: f64,
     out: (&mut Lane, &mut Lane, &mut Lane),
 ) -> usize {
     let (h, m, rho) = out;
-    let idx = &idx[..idx.len().min(super::momentum_energy::CHUNK)];
+    let idx = &idx[..idx.len().min(super::CHUNK)];
     let whole = idx.len() / 4 * 4;
     let half = _mm256_set1_pd(0.5);
     let oh = _mm256_set1_pd(own_h);
@@ -320,7 +320,7 @@ pub(super) unsafe fn scalars_pass1(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::physics::momentum_energy::CHUNK;
+    use crate::simd::CHUNK;
 
     fn avx2() -> bool {
         std::arch::is_x86_feature_detected!("avx2")

@@ -4,7 +4,7 @@
 //! stored at the end of the list. AVX2 has no compress instruction; the shuffle does its
 //! work for four lanes.
 //!
-//! The same tests, term by term, as the portable path and the AVX-512 pick (`pick`): r^2
+//! The same tests, term by term, as the portable path and the AVX-512 pick (`pick_avx512`): r^2
 //! summed over the axes in order, the support as SUPPORT/2 (h_i + h_j) + delta. So the same
 //! lists in the same order.
 
@@ -74,7 +74,7 @@ unsafe fn append_kept4(out: *mut u32, end: usize, keep: i32, j: __m128i) -> usiz
 /// and `hs`.
 #[allow(clippy::too_many_arguments)]
 #[target_feature(enable = "avx2,avx,popcnt")]
-pub(super) unsafe fn rows<const D: usize>(
+pub(crate) unsafe fn rows<const D: usize>(
     xi: &[f64; D],
     hi_own: f64,
     delta: f64,
@@ -143,7 +143,7 @@ unsafe fn gather4(base: *const f64, at: __m128i) -> __m256d {
 /// The CPU has AVX2 and POPCNT; every candidate is below `x.len()` and `h.len()`, and
 /// `D x.len()` fits an i32.
 #[target_feature(enable = "avx2,avx,popcnt")]
-pub(super) unsafe fn near<const D: usize>(
+pub(crate) unsafe fn near<const D: usize>(
     xi: &[f64; D],
     hi_own: f64,
     delta: f64,

@@ -8,8 +8,8 @@
 //! Same tests, term by term, as the portable path (r^2 summed over the axes in order, the
 //! support as SUPPORT/2 (h_i + h_j) + delta), so the same lists in the same order.
 
+use super::avx512::{append_kept, live};
 use crate::kernel::SUPPORT;
-use crate::physics::avx512::{append_kept, live};
 use std::arch::x86_64::*;
 
 /// Append to `idx` the members `members[lo..hi]` of every range whose positions (columns
@@ -21,7 +21,7 @@ use std::arch::x86_64::*;
 /// of `pos` and `hs`.
 #[allow(clippy::too_many_arguments)]
 #[target_feature(enable = "avx512f,avx512vl,avx2,avx,popcnt")]
-pub(super) unsafe fn rows<const D: usize>(
+pub(crate) unsafe fn rows<const D: usize>(
     xi: &[f64; D],
     hi_own: f64,
     delta: f64,
@@ -72,7 +72,7 @@ pub(super) unsafe fn rows<const D: usize>(
 /// The CPU has AVX-512F, AVX-512VL and POPCNT; every candidate is below `x.len()` and `h.len()`,
 /// and `D x.len()` fits an i32.
 #[target_feature(enable = "avx512f,avx512vl,avx2,avx,popcnt")]
-pub(super) unsafe fn near<const D: usize>(
+pub(crate) unsafe fn near<const D: usize>(
     xi: &[f64; D],
     hi_own: f64,
     delta: f64,

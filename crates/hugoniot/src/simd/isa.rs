@@ -71,13 +71,11 @@ pub fn missing_feature(isa: Isa) -> Option<&'static str> {
             Isa::Avx2 => &["avx2"],
             Isa::Avx512 => &["avx512f", "avx512dq", "avx512vl", "avx2"],
         };
-        need.iter().copied().find(|f| {
-            !match *f {
-                "avx2" => std::arch::is_x86_feature_detected!("avx2"),
-                "avx512f" => std::arch::is_x86_feature_detected!("avx512f"),
-                "avx512dq" => std::arch::is_x86_feature_detected!("avx512dq"),
-                _ => std::arch::is_x86_feature_detected!("avx512vl"),
-            }
+        need.iter().copied().find(|f| !match *f {
+            "avx2" => std::arch::is_x86_feature_detected!("avx2"),
+            "avx512f" => std::arch::is_x86_feature_detected!("avx512f"),
+            "avx512dq" => std::arch::is_x86_feature_detected!("avx512dq"),
+            _ => std::arch::is_x86_feature_detected!("avx512vl"),
         })
     }
     #[cfg(not(target_arch = "x86_64"))]
@@ -141,16 +139,6 @@ pub fn isa() -> Isa {
     })
 }
 
-/// Whether the pair loops written in AVX-512 intrinsics (`kinematics_avx512`,
-/// `momentum_energy_avx512`: the cubic spline in 2D and 3D) serve a kernel in `dim`
-/// dimensions: the instruction set in use is AVX-512 (x86-64 only).
-pub(crate) fn cubic_avx512(k: &crate::kernel::Kernel, dim: usize) -> bool {
-    cfg!(target_arch = "x86_64")
-        && isa() == Isa::Avx512
-        && k.kind == crate::scenario::KernelKind::CubicSpline
-        && (dim == 2 || dim == 3)
-}
-
 /// Defines `$name`, which calls `$body` (an `#[inline(always)]` function) compiled for the
 /// instruction set `isa()` picks. The arguments are passed through unchanged.
 macro_rules! lane_dispatch {
@@ -170,11 +158,11 @@ macro_rules! lane_dispatch {
                 fn mid<$(const $c: $ct),*>($($arg: $ty),*) {
                     $body::<$($c),*>($($arg),*)
                 }
-                match $crate::physics::isa::isa() {
+                match $crate::simd::isa::isa() {
                     // SAFETY: `isa()` returns these only when the CPU reports the features.
-                    $crate::physics::isa::Isa::Avx512 => unsafe { wide::<$($c),*>($($arg),*) },
-                    $crate::physics::isa::Isa::Avx2 => unsafe { mid::<$($c),*>($($arg),*) },
-                    $crate::physics::isa::Isa::Baseline => $body::<$($c),*>($($arg),*),
+                    $crate::simd::isa::Isa::Avx512 => unsafe { wide::<$($c),*>($($arg),*) },
+                    $crate::simd::isa::Isa::Avx2 => unsafe { mid::<$($c),*>($($arg),*) },
+                    $crate::simd::isa::Isa::Baseline => $body::<$($c),*>($($arg),*),
                 }
             }
             #[cfg(not(target_arch = "x86_64"))]
