@@ -7,9 +7,9 @@
 //! `shape_of`, element by element, and pair q of a list goes to partial sum q mod 8 as
 //! there: the same bits (test `vector_paths`).
 
-use crate::simd::avx512::{cubic_pieces, distance, live, pair_differences};
 use super::kinematics::{Own, Src};
 use crate::kernel::Kernel;
+use crate::simd::avx512::{cubic_pieces, distance, live, pair_differences};
 use std::arch::x86_64::*;
 
 /// Add the pairs of `idx` to the partial sums (zero on entry; lane by lane, as

@@ -183,10 +183,7 @@ pub(crate) unsafe fn differences_f32<const D: usize>(
     ov: &[f64; D],
     x: &[[f64; D]],
     v: &[[f64; D]],
-    out: (
-        &mut [[f32; super::CHUNK]; D],
-        &mut [[f32; super::CHUNK]; D],
-    ),
+    out: (&mut [[f32; super::CHUNK]; D], &mut [[f32; super::CHUNK]; D]),
 ) -> usize {
     const { assert!(super::CHUNK.is_multiple_of(4)) };
     let (dx, dv) = out;
