@@ -141,6 +141,17 @@ pub fn isa() -> Isa {
 
 /// Defines `$name`, which calls `$body` (an `#[inline(always)]` function) compiled for the
 /// instruction set `isa()` picks. The arguments are passed through unchanged.
+///
+/// Hand-written rather than a crate's, measured (pass 2's pair arithmetic over chunks of 64
+/// lanes, f64, 3D, one thread, Zen 3, the four side by side in one process, three runs, ns a
+/// pair): SSE2 baseline 41.9-42.6, this macro's AVX2 clone 19.0-19.4, `multiversion` 0.8
+/// 18.9-19.6, `pulp` 0.21 `Arch::dispatch` 19.0-20.7, `wide` 0.7 `f64x4` 38-45, every one
+/// the same bits. `wide` picks its instructions
+/// when it is compiled (SSE2 for the generic x86-64 target: no run-time dispatch);
+/// `multiversion` and `pulp` are as fast as this macro but choose the instruction set
+/// themselves, so neither honours `force_isa` and `HUGONIOT_SIMD`, on which the tests of
+/// every path (`vector_paths`, `reference_passes`) and `hugoniot bench` rely. The macro is
+/// the two `target_feature` clones those crates would generate, and nothing else.
 macro_rules! lane_dispatch {
     (
         fn $name:ident<$(const $c:ident: $ct:ty),*>($($arg:ident: $ty:ty),* $(,)?) => $body:ident

@@ -359,8 +359,8 @@ fn pair_state<const D: usize>() -> (Particles<D>, NeighborList, Rates<D>, SphPar
 /// m_0 a_0 = -m_1 a_1, bit for bit, from the rates of a two-particle pass 2.
 fn antisymmetric<const D: usize>(what: &str, p: &Particles<D>, acc: &[[f64; D]]) {
     assert!(acc[0].iter().any(|x| *x != 0.0), "{what}: no force");
-    for a in 0..D {
-        let (fi, fj) = (p.mass[0] * acc[0][a], p.mass[1] * acc[1][a]);
+    for (a, (ai, aj)) in acc[0].iter().zip(&acc[1]).enumerate() {
+        let (fi, fj) = (p.mass[0] * ai, p.mass[1] * aj);
         assert_eq!(
             fi.to_bits(),
             (-fj).to_bits(),
