@@ -32,6 +32,7 @@ pub mod physics;
 pub mod run;
 pub mod scenario;
 pub mod setup;
+pub mod simd;
 pub mod simulation;
 pub mod strength;
 pub mod system;

@@ -62,6 +62,33 @@ fn widest() -> Isa {
     Isa::Baseline
 }
 
+/// The first CPU feature that `isa` needs and this CPU lacks (None: the CPU runs it).
+pub fn missing_feature(isa: Isa) -> Option<&'static str> {
+    #[cfg(target_arch = "x86_64")]
+    {
+        let need: &[&'static str] = match isa {
+            Isa::Baseline => &[],
+            Isa::Avx2 => &["avx2"],
+            Isa::Avx512 => &["avx512f", "avx512dq", "avx512vl", "avx2"],
+        };
+        need.iter().copied().find(|f| !match *f {
+            "avx2" => std::arch::is_x86_feature_detected!("avx2"),
+            "avx512f" => std::arch::is_x86_feature_detected!("avx512f"),
+            "avx512dq" => std::arch::is_x86_feature_detected!("avx512dq"),
+            _ => std::arch::is_x86_feature_detected!("avx512vl"),
+        })
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    match isa {
+        Isa::Baseline => None,
+        Isa::Avx2 => Some("avx2"),
+        Isa::Avx512 => Some("avx512f"),
+    }
+}
+
+/// Every instruction set, in increasing width.
+pub const ALL: [Isa; 3] = [Isa::Baseline, Isa::Avx2, Isa::Avx512];
+
 /// 0: no override; else 1 + the rank of the forced set.
 static FORCED: AtomicU8 = AtomicU8::new(0);
 
@@ -112,18 +139,19 @@ pub fn isa() -> Isa {
     })
 }
 
-/// Whether the pair loops written in AVX-512 intrinsics (`kinematics_avx512`,
-/// `momentum_energy_avx512`: the cubic spline in 2D and 3D) serve a kernel in `dim`
-/// dimensions: the instruction set in use is AVX-512 (x86-64 only).
-pub(crate) fn cubic_avx512(k: &crate::kernel::Kernel, dim: usize) -> bool {
-    cfg!(target_arch = "x86_64")
-        && isa() == Isa::Avx512
-        && k.kind == crate::scenario::KernelKind::CubicSpline
-        && (dim == 2 || dim == 3)
-}
-
 /// Defines `$name`, which calls `$body` (an `#[inline(always)]` function) compiled for the
 /// instruction set `isa()` picks. The arguments are passed through unchanged.
+///
+/// Hand-written rather than a crate's, measured (pass 2's pair arithmetic over chunks of 64
+/// lanes, f64, 3D, one thread, Zen 3, the four side by side in one process, three runs, ns a
+/// pair): SSE2 baseline 41.9-42.6, this macro's AVX2 clone 19.0-19.4, `multiversion` 0.8
+/// 18.9-19.6, `pulp` 0.21 `Arch::dispatch` 19.0-20.7, `wide` 0.7 `f64x4` 38-45, every one
+/// the same bits. `wide` picks its instructions
+/// when it is compiled (SSE2 for the generic x86-64 target: no run-time dispatch);
+/// `multiversion` and `pulp` are as fast as this macro but choose the instruction set
+/// themselves, so neither honours `force_isa` and `HUGONIOT_SIMD`, on which the tests of
+/// every path (`vector_paths`, `reference_passes`) and `hugoniot bench` rely. The macro is
+/// the two `target_feature` clones those crates would generate, and nothing else.
 macro_rules! lane_dispatch {
     (
         fn $name:ident<$(const $c:ident: $ct:ty),*>($($arg:ident: $ty:ty),* $(,)?) => $body:ident
@@ -141,11 +169,11 @@ macro_rules! lane_dispatch {
                 fn mid<$(const $c: $ct),*>($($arg: $ty),*) {
                     $body::<$($c),*>($($arg),*)
                 }
-                match $crate::physics::isa::isa() {
+                match $crate::simd::isa::isa() {
                     // SAFETY: `isa()` returns these only when the CPU reports the features.
-                    $crate::physics::isa::Isa::Avx512 => unsafe { wide::<$($c),*>($($arg),*) },
-                    $crate::physics::isa::Isa::Avx2 => unsafe { mid::<$($c),*>($($arg),*) },
-                    $crate::physics::isa::Isa::Baseline => $body::<$($c),*>($($arg),*),
+                    $crate::simd::isa::Isa::Avx512 => unsafe { wide::<$($c),*>($($arg),*) },
+                    $crate::simd::isa::Isa::Avx2 => unsafe { mid::<$($c),*>($($arg),*) },
+                    $crate::simd::isa::Isa::Baseline => $body::<$($c),*>($($arg),*),
                 }
             }
             #[cfg(not(target_arch = "x86_64"))]
