@@ -264,10 +264,10 @@ mod tests {
         let t = aluminium();
         for (rho, e, branch, p_ref, c2_ref) in [
             (3000.0, 1.0e6, Branch::Compressed, 14_866_286_309.258_197, 43_955_383.842_074_67),
-            (2500.0, 1.0e6, Branch::Compressed, -659_520_482.878_850_3, 26_192_381.644_830_433),
+            (2500.0, 1.0e6, Branch::Compressed, -659_520_482.878_850_3, 26_192_381.644_830_43),
             (2000.0, 8.0e6, Branch::Intermediate, 4_230_172_253.385_514, 21_377_630.171_020_89),
             (2000.0, 20.0e6, Branch::Expanded, 22_426_480_435.821_19, 23_789_092.366_481_463),
-            (2700.0, 0.0, Branch::Compressed, 0.0, 27_851_851.851_851_852),
+            (2700.0, 0.0, Branch::Compressed, 0.0, 27_851_851.851_851_85),
         ] {
             assert_eq!(t.branch(RHO0, rho, e), branch, "{rho} {e}");
             let (p, c2) = pressure_and_sound_speed_sq(&t, RHO0, rho, e);
