@@ -14,7 +14,8 @@
 //! - Seed 000 (Al 2024 shock parameters, Table 1), seed 001 / VALIDATION.md V4 (steel, WSA),
 //!   seed 002 (ABS, water), seed 003 (gelatine: Allaeys et al., citing their ref. 31).
 //! - D. J. Steinberg, "Equation of state and strength properties of selected materials",
-//!   LLNL report UCRL-MA-106439 (1991, rev. 1996): c0, s, gamma0, G0 of the metals.
+//!   LLNL report UCRL-MA-106439 (1991, rev. 1996): c0, s, gamma0, G0 of the metals, and the
+//!   whole Mie-Gruneisen and Steinberg-Guinan sets of the `*_sg` entries.
 //! - J. H. Tillotson, "Metallic equations of state for hypervelocity impact", General
 //!   Atomic GA-3216 (1962), as tabulated by H. J. Melosh, "Impact Cratering" (1989), Table
 //!   AII.3: the Tillotson constants of aluminium and granite.
@@ -25,7 +26,7 @@
 use super::{Failure, Material, Strength};
 use crate::eos::{Eos, IdealGas, LinearPolynomial, MieGruneisen, Tait, Tillotson};
 use crate::failure::{MaxPrincipalStress, PressureCutoff};
-use crate::strength::{Elastic, ElasticPerfectlyPlastic, JohnsonCook};
+use crate::strength::{Elastic, ElasticPerfectlyPlastic, JohnsonCook, SteinbergGuinan};
 
 fn mie_gruneisen(c0: f64, s: f64, gamma0: f64) -> Eos {
     Eos::MieGruneisen(MieGruneisen {
@@ -47,6 +48,38 @@ fn johnson_cook(shear_modulus: f64, a: f64, b: f64, n: f64, c: f64, m: f64, melt
         reference_strain_rate: 1.0,
         room_temperature: 293.0,
         melt_temperature: melt,
+    })
+}
+
+/// A Steinberg-Guinan model from the constants as Steinberg (1996) tabulates them: G0, Y0
+/// and Y_max in Pa, beta, n, G'_p/G0 in 1/Mbar, G'_T/G0 in 1/K (its magnitude), T_m0 in K,
+/// gamma0 and a. The scenario keys take G'_p = dG/dp (dimensionless) and G'_T = dG/dT
+/// (Pa/K): G'_p = (G'_p/G0) G0 / (1e11 Pa/Mbar), G'_T = -(G'_T/G0) G0.
+#[allow(clippy::too_many_arguments)]
+fn steinberg_guinan(
+    g0: f64,
+    y0: f64,
+    y_max: f64,
+    beta: f64,
+    n: f64,
+    gp_over_g0_per_mbar: f64,
+    gt_over_g0: f64,
+    t_m0: f64,
+    gamma0: f64,
+    a: f64,
+) -> Strength {
+    Strength::SteinbergGuinan(SteinbergGuinan {
+        g0,
+        y0,
+        y_max,
+        beta,
+        n,
+        eps_i: 0.0,
+        dg_dp: gp_over_g0_per_mbar * g0 / 1e11,
+        dg_dt: -gt_over_g0 * g0,
+        t_m0,
+        a,
+        gamma0,
     })
 }
 
@@ -255,6 +288,61 @@ pub fn all() -> Vec<Material> {
             "Tillotson EOS: Melosh (1989) Impact Cratering, Table AII.3 (granite, after \
              Tillotson 1962); hydrodynamic (the source gives no strength)",
         ),
+        material(
+            "copper_ofhc_sg",
+            8930.0,
+            Some(383.0),
+            Eos::MieGruneisen(MieGruneisen {
+                c0: 3940.0,
+                s: 1.489,
+                gamma0: 2.02,
+                a: 0.47,
+            }),
+            steinberg_guinan(
+                47.7e9, 0.12e9, 0.64e9, 36.0, 0.45, 2.83, 3.77e-4, 1790.0, 2.02, 1.5,
+            ),
+            Failure::None,
+            0.0,
+            "Steinberg (1996) LLNL UCRL-MA-106439 change 1, OFHC copper (1/2 hard): \
+             Mie-Gruneisen EOS (b as the volume correction a) and Steinberg-Guinan strength; \
+             cv: Steinberg (1996)",
+        ),
+        material(
+            "al2024_t4_sg",
+            2785.0,
+            Some(863.0),
+            Eos::MieGruneisen(MieGruneisen {
+                c0: 5328.0,
+                s: 1.338,
+                gamma0: 2.0,
+                a: 0.48,
+            }),
+            steinberg_guinan(
+                28.6e9, 0.26e9, 0.76e9, 310.0, 0.185, 6.52, 6.16e-4, 1220.0, 2.0, 1.5,
+            ),
+            Failure::None,
+            0.0,
+            "Steinberg (1996) LLNL UCRL-MA-106439 change 1, Al 2024-T4: Mie-Gruneisen EOS \
+             (b as the volume correction a) and Steinberg-Guinan strength; cv: Steinberg (1996)",
+        ),
+        material(
+            "tantalum_sg",
+            16690.0,
+            Some(135.0),
+            Eos::MieGruneisen(MieGruneisen {
+                c0: 3410.0,
+                s: 1.2,
+                gamma0: 1.67,
+                a: 0.42,
+            }),
+            steinberg_guinan(
+                69.0e9, 0.77e9, 1.1e9, 22.0, 0.283, 1.45, 1.3e-4, 4340.0, 1.67, 1.3,
+            ),
+            Failure::None,
+            0.0,
+            "Steinberg (1996) LLNL UCRL-MA-106439 change 1, tantalum: Mie-Gruneisen EOS (b as \
+             the volume correction a) and Steinberg-Guinan strength; cv: Steinberg (1996)",
+        ),
     ]
 }
 
@@ -280,7 +368,7 @@ mod tests {
     #[test]
     fn entries_are_sane_and_unique() {
         let all = all();
-        assert_eq!(all.len(), 12);
+        assert_eq!(all.len(), 15);
         let names: HashSet<_> = all.iter().map(|m| m.name.as_str()).collect();
         assert_eq!(names.len(), all.len());
         for m in &all {

@@ -170,6 +170,7 @@ strength_registry! {
     ElasticPerfectlyPlastic => elastic_perfectly_plastic::ElasticPerfectlyPlastic,
     JohnsonCook => johnson_cook::JohnsonCook,
     PowerLawViscoplastic => power_law_viscoplastic::PowerLaw,
+    SteinbergGuinan => steinberg_guinan::SteinbergGuinan,
 }
 
 /// The checks the strength models share: a key that must be > 0 or >= 0.

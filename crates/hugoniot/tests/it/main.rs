@@ -19,6 +19,7 @@ mod scenario_fuzz;
 mod scenario_roundtrip;
 mod spall_1d;
 mod sph_options;
+mod steinberg_guinan_1d;
 mod strength_1d;
 mod tillotson_1d;
 mod vector_paths;
