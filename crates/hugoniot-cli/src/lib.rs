@@ -33,7 +33,7 @@ struct Cli {
 enum Command {
     /// Run a scenario file and write its outputs.
     Run {
-        /// The scenario (TOML, see SCENARIO.md or `hugoniot example`).
+        /// The scenario (TOML, see docs/scenario.md or `hugoniot example`).
         scenario: PathBuf,
         /// Output directory (overrides `output.directory`).
         #[arg(long, short)]
@@ -57,7 +57,7 @@ enum Command {
     },
     /// Print a shipped example scenario (without NAME: list them).
     Example { name: Option<String> },
-    /// Run the validation cases (VALIDATION.md V1-V5) and print one table against the
+    /// Run the validation cases (docs/validation.md V1-V5) and print one table against the
     /// analytic references (seed results beside them); exit code 5 when a case fails.
     Validate {
         /// The paper's resolution for every case (default: reduced where that still
@@ -514,7 +514,7 @@ fn cmd_shock(flyer: &str, target: &str, velocity: f64) -> i32 {
 }
 
 /// `hugoniot shock --rigid-wall`: Wilbeck's bird-strike references for the projectile
-/// `flyer` hitting a rigid wall at the normal speed `velocity` (seed 003; VALIDATION.md V5).
+/// `flyer` hitting a rigid wall at the normal speed `velocity` (seed 003; docs/validation.md V5).
 fn cmd_rigid_wall(
     flyer: Option<&str>,
     velocity: f64,
@@ -847,7 +847,7 @@ fn steady_lines(metrics: &BTreeMap<String, f64>, name: &str, mean: f64) -> Vec<S
                 "  warning: wall `{name}`: the centre cell is not steady over that window: \
                  {:.4} MPa over its first third, {:.4} MPa over its last ({:+.0}% of the mean), \
                  so its mean is not a steady pressure (a longer projectile has a steady phase: \
-                 README, bird strike)",
+                 docs/validation.md, V5)",
                 first / 1e6,
                 last / 1e6,
                 100.0 * d

@@ -1,4 +1,4 @@
-//! `hugoniot validate`: run every validation case the code can run (VALIDATION.md V1-V5)
+//! `hugoniot validate`: run every validation case the code can run (docs/validation.md V1-V5)
 //! and compare with the analytic references; seed results (another code's numbers) are
 //! shown beside them, never judged.
 
@@ -829,7 +829,7 @@ fn v5_steady(set: Settings, dir: &Path, rows: &mut Vec<Row>) -> Result<()> {
             },
             seed: (v == 100.0).then_some(5.1),
         });
-        // How steady the centre cell is over that window (README: at 100 m/s the window
+        // How steady the centre cell is over that window (docs/validation.md, V5: at 100 m/s the window
         // lies in the nose's transient and the tail's release).
         rows.push(Row {
             case: "V5",
@@ -867,7 +867,7 @@ fn v5_steady(set: Settings, dir: &Path, rows: &mut Vec<Row>) -> Result<()> {
             });
         }
         // The centre node as seed 003 reads its plate (8 mm elements, the node force over
-        // 64 mm^2; README), which is how the seed's 5.1 MPa was read.
+        // 64 mm^2; docs/validation.md, V5), which is how the seed's 5.1 MPa was read.
         rows.push(Row {
             case: "V5",
             quantity: format!("steady state {v} m/s: centre node (seed 003's plate reading)"),

@@ -1,4 +1,4 @@
-//! Time step selection and the kick-drift-kick integrator (PHYSICS.md section 10).
+//! Time step selection and the kick-drift-kick integrator (docs/theory.md section 10).
 //!
 //! One rate evaluation per step (second order, time-reversible for fixed dt):
 //!

@@ -57,7 +57,7 @@ pub fn build_particles<const D: usize>(loaded: &Loaded) -> Result<Particles<D>, 
         geometry::transform_points(&mut pts, rotate, &body.translate, D);
         // The whole body's centroid (the spin is about it), before the symmetry cut.
         let centre = geometry::centroid(&pts);
-        // Symmetry planes: the sites on the far side are the mirrored half (SCENARIO.md).
+        // Symmetry planes: the sites on the far side are the mirrored half (docs/scenario.md).
         for sp in &sc.symmetry_planes {
             let len = sp.normal.iter().map(|x| x * x).sum::<f64>().sqrt();
             pts.retain(|q| {

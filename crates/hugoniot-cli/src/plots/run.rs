@@ -569,7 +569,7 @@ pub(super) fn plot_run(
     Ok(out)
 }
 
-/// Seed 003's two radial steady-pressure curves (PHYSICS.md section 12) for the steady
+/// Seed 003's two radial steady-pressure curves (docs/theory.md section 12) for the steady
 /// pressure `ps` (Pa) and projectile radius `a` (m), from the centre to `r_max` (m): radius in
 /// mm, pressure in MPa, each label led by `prefix`.
 pub fn radial_analytic_series(prefix: &str, ps: f64, a: f64, r_max: f64) -> [Series; 2] {

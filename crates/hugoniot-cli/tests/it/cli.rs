@@ -990,7 +990,7 @@ fn shock_with_a_non_number_velocity_is_a_usage_error() {
     assert!(text(&o.stderr).contains("--velocity"), "{}", describe(&o));
 }
 
-/// `hugoniot shock --rigid-wall`: VALIDATION.md V5 (seed 003) for gelatine at 100 m/s.
+/// `hugoniot shock --rigid-wall`: docs/validation.md V5 (seed 003) for gelatine at 100 m/s.
 #[test]
 fn shock_rigid_wall_gelatine_at_100() {
     let dir = tempfile::tempdir().unwrap();
@@ -1225,7 +1225,7 @@ fn help_and_version_exit_0() {
     }
 }
 
-/// `hugoniot shock` with strength: VALIDATION.md V2's uniaxial-strain state of Al 2024 at
+/// `hugoniot shock` with strength: docs/validation.md V2's uniaxial-strain state of Al 2024 at
 /// u = 500 m/s (sigma_xx 8.4526 GPa, pressure 8.2526 GPa, HEL 0.6297 GPa, C_L 6450 m/s).
 #[test]
 fn shock_reports_the_elastic_plastic_state_of_v2() {

@@ -1,5 +1,5 @@
 //! Uniaxial-strain shock states of an elastic-perfectly-plastic solid with a Mie-Gruneisen
-//! EOS (PHYSICS.md section 12; VALIDATION.md V2 and V4; e.g. Meyers, "Dynamic Behavior of
+//! EOS (docs/theory.md section 12; docs/validation.md V2 and V4; e.g. Meyers, "Dynamic Behavior of
 //! Materials", 1994, sections 2.3 and 5.2; Davison, "Fundamentals of Shock Wave Propagation
 //! in Solids", 2008, ch. 8). Compression positive, SI units, lab frame with the material at
 //! rest ahead of the waves.
@@ -23,7 +23,7 @@
 //! sig2  = p_MG(rho2, e2) + 2Y/3                            on the yield surface
 //! ```
 //!
-//! with `p_MG` the Hugoniot-consistent Mie-Gruneisen pressure of PHYSICS.md section 5
+//! with `p_MG` the Hugoniot-consistent Mie-Gruneisen pressure of docs/theory.md section 5
 //! ([`crate::eos::mie_gruneisen`]); U is found by bisection on the last line.
 
 use super::hugoniot::LinearHugoniot;

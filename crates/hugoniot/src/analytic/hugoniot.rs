@@ -1,5 +1,5 @@
 //! Linear Us-up shock Hugoniot and the Rankine-Hugoniot jump conditions
-//! (seed 000 eq. 9-11; PHYSICS.md sections 5 and 12). The unshocked state is at rest at
+//! (seed 000 eq. 9-11; docs/theory.md sections 5 and 12). The unshocked state is at rest at
 //! zero pressure, density rho0 and zero internal energy.
 //!
 //! ```text
@@ -92,7 +92,7 @@ mod tests {
 
     #[test]
     fn wilbeck_gelatine_pressures() {
-        // VALIDATION.md V5: p_H at 75, 100, 150, 200, 250 m/s.
+        // docs/validation.md V5: p_H at 75, 100, 150, 200, 250 m/s.
         let h = LinearHugoniot::new(1040.0, 1570.0, 1.77);
         for (v, p_mpa) in [
             (75.0, 132.81),

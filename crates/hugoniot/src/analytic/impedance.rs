@@ -1,4 +1,4 @@
-//! Planar impedance match of a flyer on a target at rest (PHYSICS.md section 12; e.g.
+//! Planar impedance match of a flyer on a target at rest (docs/theory.md section 12; e.g.
 //! Meyers, "Dynamic Behavior of Materials", 1994, section 4.5). Both are described by linear
 //! Us-up Hugoniots. The flyer moves at `v >= 0` in +x and hits the target at rest; after
 //! impact both sides of the interface move at `u` (lab frame) with equal pressure:

@@ -1,4 +1,4 @@
-//! Analytic references (PHYSICS.md section 12): linear Us-up Hugoniots, the planar
+//! Analytic references (docs/theory.md section 12): linear Us-up Hugoniots, the planar
 //! impedance match, Wilbeck's bird strike on a rigid wall, and the text reports the CLI prints
 //! from them.
 

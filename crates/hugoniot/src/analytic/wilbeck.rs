@@ -1,11 +1,11 @@
 //! Wilbeck's bird-strike theory: a soft (fluid-like) projectile hitting a rigid wall
-//! (PHYSICS.md section 12; VALIDATION.md V5; seed 003, Allaeys et al., sections 2 and 5.4,
+//! (docs/theory.md section 12; docs/validation.md V5; seed 003, Allaeys et al., sections 2 and 5.4,
 //! after J. S. Wilbeck, "Impact behavior of low strength projectiles", AFML-TR-77-134, 1978).
 //! SI units, compression positive, the wall at x = 0 and the projectile moving towards it at
 //! the normal speed `v >= 0`.
 //!
 //! The projectile is a gamma0 = 0 Mie-Gruneisen material with a linear Us-up Hugoniot
-//! (rho0, c0, s), i.e. seed 003 eq. 7 (PHYSICS.md section 5 with gamma0 = 0):
+//! (rho0, c0, s), i.e. seed 003 eq. 7 (docs/theory.md section 5 with gamma0 = 0):
 //!
 //! ```text
 //! p(eta) = rho0 c0^2 eta/(1 - s eta)^2,   eta = 1 - rho0/rho      (pressure depends on rho only)
@@ -45,7 +45,7 @@
 //! p(r) = p_s (1 - 3 (r/(zeta2 a))^2 + (r/(zeta2 a))^3),    zeta2 = 2.58    (eq. 6)
 //! ```
 //!
-//! The cubic of eq. 6, as printed in seed 003 and PHYSICS.md, falls to zero at
+//! The cubic of eq. 6, as printed in seed 003 and docs/theory.md, falls to zero at
 //! `r/(zeta2 a) = 1 - 2 sin(10 deg) = 0.6527` (r = 1.684 a), is negative from there to
 //! `r/(zeta2 a) = 1 + 2 cos(20 deg) = 2.879` and positive again beyond; we clamp it at 0 from its
 //! first zero on ([`radial_steady_pressure_cubic`]). The Gaussian carries exactly the
@@ -133,7 +133,7 @@ pub fn radial_steady_pressure_gaussian(steady_pressure: f64, r: f64, a: f64) -> 
     steady_pressure * (-ZETA1 * q * q).exp()
 }
 
-/// Seed 003 eq. 6 as printed (and PHYSICS.md section 12): `p_s (1 - 3 x^2 + x^3)`,
+/// Seed 003 eq. 6 as printed (and docs/theory.md section 12): `p_s (1 - 3 x^2 + x^3)`,
 /// `x = r/(2.58 a)`, Pa, clamped at 0 from its first zero on, `x >= 1 - 2 sin(10 deg) = 0.6527`
 /// (r >= 1.684 a), where the cubic itself would go negative and later rise again. See the
 /// module doc for its momentum balance (66.95% of `rho0 v^2 pi a^2`).
@@ -479,7 +479,7 @@ mod tests {
         (a / b - 1.0).abs()
     }
 
-    /// VALIDATION.md V5: p_H at 75, 100, 150, 200, 250 m/s, to the digits given.
+    /// docs/validation.md V5: p_H at 75, 100, 150, 200, 250 m/s, to the digits given.
     #[test]
     fn v5_hugoniot_pressures() {
         for (v, p_mpa) in [
@@ -497,7 +497,7 @@ mod tests {
         }
     }
 
-    /// VALIDATION.md V5 at 100 m/s: release speed 1823.3 m/s, shock duration 3.29 us for
+    /// docs/validation.md V5 at 100 m/s: release speed 1823.3 m/s, shock duration 3.29 us for
     /// a = 6 mm, steady pressure 5.2 MPa, critical angle 3.28 deg.
     #[test]
     fn v5_release_duration_steady_and_tilt() {
@@ -510,7 +510,7 @@ mod tests {
         assert!((w.steady_pressure - 5.2e6).abs() < 1e-6);
         assert_eq!(format!("{:.2}", w.critical_tilt_degrees()), "3.28");
         // The half-diagonal of the 12 x 12 mm prism, 8.49 mm: 4.65 us (seed 003 and
-        // VALIDATION.md say 4.26 us, which 8.49 mm / 1823.3 m/s does not give).
+        // docs/validation.md say 4.26 us, which 8.49 mm / 1823.3 m/s does not give).
         let diag = 6e-3 * 2f64.sqrt();
         assert_eq!(format!("{:.2}", w.shock_duration(diag) * 1e6), "4.65");
         // Steady window of a 100 mm projectile at 100 m/s: T = 1 ms, [0.333, 0.667] ms.

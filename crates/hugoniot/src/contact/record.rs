@@ -1,4 +1,4 @@
-//! What a run writes for each rigid wall (SCENARIO.md "What a run writes"):
+//! What a run writes for each rigid wall (docs/scenario.md "What a run writes"):
 //!
 //! - `walls/NAME.csv`, one row per time step: the normal force on the modelled particles and
 //!   with the mirror images (the full model's wall), the impulse, and the contact pressure

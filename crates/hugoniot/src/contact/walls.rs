@@ -1,4 +1,4 @@
-//! Rigid walls (SCENARIO.md `[[walls]]`, PHYSICS.md section 9): penalty or repulsive
+//! Rigid walls (docs/scenario.md `[[walls]]`, docs/theory.md section 9): penalty or repulsive
 //! contact, Coulomb friction, and the contact-pressure gauge.
 //!
 //! A particle i feels a wall when its signed distance d = (x - P) . n is below the contact
@@ -13,7 +13,7 @@
 //! - `repulsive`: Monaghan's (1994) boundary force per unit mass
 //!   a = stiffness c_i^2 / d [(r_c/d)^12 - (r_c/d)^4] for d < r_c (d floored at r_c/2), with
 //!   the acceleration step criterion keeping it stable.
-//! - `mirror` (an addition to SCENARIO.md's models): the particles within the kernel support
+//! - `mirror` (an addition to docs/scenario.md's models): the particles within the kernel support
 //!   of the wall (over the plate) are mirrored across it as ghosts, as for a symmetry plane,
 //!   so a particle at the wall has a complete neighbourhood and the wall force is the SPH
 //!   pressure (and viscous) force of the ghosts: a free-slip rigid wall with no contact

@@ -12,7 +12,7 @@ use crate::math::Vector;
 use crate::particles::Particles;
 use rayon::prelude::*;
 
-/// Global sums over the owned particles (PHYSICS.md section 11), SI units.
+/// Global sums over the owned particles (docs/theory.md section 11), SI units.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Energies {
     /// sum 1/2 m v^2, J (per unit area in 1D, per unit length in 2D).
@@ -33,7 +33,7 @@ impl Energies {
 
 /// Kinetic, internal and elastic energy of the owned particles. The elastic (shock) energy
 /// is the compression energy of seed 003 eq. 8 (`volumetric_elastic_energy`) plus the
-/// deviatoric strain energy sum (m/rho) S:S/(4G) (PHYSICS.md section 11); it is part of
+/// deviatoric strain energy sum (m/rho) S:S/(4G) (docs/theory.md section 11); it is part of
 /// the internal energy (the energy equation carries the work), so it is reported and not
 /// added to the total.
 pub fn energies<const D: usize>(p: &Particles<D>, materials: &[Material]) -> Energies {

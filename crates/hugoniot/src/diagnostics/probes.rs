@@ -1,4 +1,4 @@
-//! Probes (SCENARIO.md `[[probes]]`): fields at a followed particle or at a fixed point,
+//! Probes (docs/scenario.md `[[probes]]`): fields at a followed particle or at a fixed point,
 //! one row of `probes.csv` per history row.
 
 use super::sampling;

@@ -1,5 +1,5 @@
 //! Field values of a particle, and SPH interpolants at a point (probes with
-//! `follow = "point"` and profiles; SCENARIO.md: density as sum_j m_j W(x - x_j, h_j),
+//! `follow = "point"` and profiles; docs/scenario.md: density as sum_j m_j W(x - x_j, h_j),
 //! any other field f as sum_j (m_j/rho_j) f_j W(x - x_j, h_j), not Shepard-normalised).
 
 use crate::kernel::{Kernel, SUPPORT};

@@ -1,5 +1,5 @@
 //! Mie-Gruneisen EOS with a linear Us-up Hugoniot as reference curve, in the
-//! Hugoniot-consistent form of PHYSICS.md section 5:
+//! Hugoniot-consistent form of docs/theory.md section 5:
 //!
 //! ```text
 //! mu    = rho/rho0 - 1,   eta = 1 - rho0/rho = mu/(1 + mu)
@@ -15,7 +15,7 @@
 //! because `(1 + mu)(1 - (gamma0 + a mu) eta/2) = 1 + (1 - gamma0/2) mu - a/2 mu^2`.
 //! So `a` is LS-DYNA's first-order volume correction to gamma0, applied the same way here.
 //! In tension (mu <= 0) we keep the factor `(1 - gamma eta/2)` on `rho0 c0^2 mu` (as
-//! PHYSICS.md and shared/tools/reference.py do); LS-DYNA drops it there. The two differ by
+//! docs/theory.md and shared/tools/reference.py do); LS-DYNA drops it there. The two differ by
 //! `gamma eta/2 * rho0 c0^2 mu`, second order in mu.
 //!
 //! Because of the factor `(1 - gamma eta/2)`, on the shocked state `e = e_H = p_H eta/(2 rho0)`
@@ -48,7 +48,7 @@ pub fn clamped_compression(s: f64, mu: f64) -> f64 {
 }
 
 /// Hugoniot (reference) pressure `p_H(mu)` of a linear Us-up Hugoniot, Pa
-/// (PHYSICS.md section 5; seed 000 eq. 9-11): `rho0 c0^2 mu (1 + mu)/(1 - (s - 1) mu)^2`
+/// (docs/theory.md section 5; seed 000 eq. 9-11): `rho0 c0^2 mu (1 + mu)/(1 - (s - 1) mu)^2`
 /// for mu > 0, `rho0 c0^2 mu` for mu <= 0. On the Hugoniot state of particle velocity up
 /// this equals `rho0 (c0 + s up) up`. `mu` must already be clamped (see [`clamped_compression`]).
 #[inline]
@@ -279,7 +279,7 @@ mod tests {
         }
     }
 
-    /// The key test of PHYSICS.md section 5: on the shocked state (rho_H, e_H = p_H eta/(2 rho0))
+    /// The key test of docs/theory.md section 5: on the shocked state (rho_H, e_H = p_H eta/(2 rho0))
     /// the EOS returns p_H. V1: u = 500 m/s, p_H = rho0 Us up = 8.35082... GPa.
     #[test]
     fn eos_is_consistent_with_its_hugoniot() {
@@ -297,7 +297,7 @@ mod tests {
         // The look-alike (1 - gamma0 mu/2) p_H + gamma0 rho0 e (NOT implemented) differs from
         // p_H by -(gamma0/2) mu eta p_H. For V1 mu = 500/5497 = 0.090959, eta = 500/5997 =
         // 0.083375, so it is 0.758% low: 8.2875 GPa instead of 8.3508 GPa.
-        // PHYSICS.md quotes 0.37%; that is half of this (the number for gamma0 = 1).
+        // docs/theory.md quotes 0.37%; that is half of this (the number for gamma0 = 1).
         let mu = rho / RHO0 - 1.0;
         let look_alike = (1.0 - G0 * mu / 2.0) * p_h + G0 * RHO0 * e_h;
         let deficit = 1.0 - look_alike / p_h;

@@ -7,7 +7,7 @@ use crate::material::model::Model;
 /// `Simulation::update_eos`).
 pub const LANES: usize = 8;
 
-/// An equation of state (PHYSICS.md section 5): given the reference density rho0, the
+/// An equation of state (docs/theory.md section 5): given the reference density rho0, the
 /// density rho and the specific internal energy e, the pressure and the squared sound
 /// speed, before the floor of [`Eos::evaluate`].
 pub trait EosModel: Model {
@@ -42,7 +42,7 @@ pub trait EosModel: Model {
 macro_rules! eos_registry {
     ($( $Variant:ident => $module:ident :: $Model:ident ),* $(,)?) => {
         crate::model_enum! {
-            /// An equation of state (PHYSICS.md section 5, SCENARIO.md `eos.model`): one
+            /// An equation of state (docs/theory.md section 5, docs/scenario.md `eos.model`): one
             /// variant per registered model, holding its constants.
             enum Eos { $( $Variant => $module :: $Model ),* }
         }
@@ -107,7 +107,7 @@ pub struct EosState {
     /// [`Eos::sound_speed_sq_floor`].
     pub sound_speed_sq: f64,
     /// True when the model's c^2 was below the floor (or not a number) and the floor was
-    /// returned instead; the caller should count and log it (PHYSICS.md section 5).
+    /// returned instead; the caller should count and log it (docs/theory.md section 5).
     pub floored: bool,
 }
 
@@ -146,7 +146,7 @@ pub const MIN_SOUND_SPEED: f64 = 1e-3;
 impl Eos {
     /// Pressure and squared sound speed at density `rho` (kg/m^3, > 0) and specific
     /// internal energy `e` (J/kg) of a material of reference density `rho0` (kg/m^3).
-    /// Formulas: the model files (`mie_gruneisen.rs`, ...; PHYSICS.md section 5). c^2 is
+    /// Formulas: the model files (`mie_gruneisen.rs`, ...; docs/theory.md section 5). c^2 is
     /// computed analytically per model and floored at [`Eos::sound_speed_sq_floor`]
     /// (`floored` says when); the pressure is never altered here (a pressure cutoff is the
     /// failure model's business).

@@ -1,4 +1,4 @@
-//! Maximum principal stress failure (PHYSICS.md section 7): a particle whose largest
+//! Maximum principal stress failure (docs/theory.md section 7): a particle whose largest
 //! principal stress of sigma = -p I + S (tension positive) exceeds the tensile strength is
 //! marked failed (damage = 1) and from then on carries no deviatoric stress and no
 //! tension (its pressure is kept >= 0).

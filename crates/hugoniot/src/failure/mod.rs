@@ -1,4 +1,4 @@
-//! Failure models (PHYSICS.md section 7): rules that limit what a particle carries once
+//! Failure models (docs/theory.md section 7): rules that limit what a particle carries once
 //! it has failed. One file per model behind [`FailureModel`], one registry line each; the
 //! time step calls the hooks through [`Failure`] and knows no model by name.
 //!
@@ -41,7 +41,7 @@ pub trait FailureModel: Model {
 macro_rules! failure_registry {
     ($( $Variant:ident => $module:ident :: $Model:ident ),* $(,)?) => {
         crate::model_enum! {
-            /// A failure model (PHYSICS.md section 7, SCENARIO.md `failure.model`).
+            /// A failure model (docs/theory.md section 7, docs/scenario.md `failure.model`).
             enum Failure { @none None, $( $Variant => $module :: $Model ),* }
         }
 

@@ -1,4 +1,4 @@
-//! Pressure cutoff (PHYSICS.md section 7): cavitation or tensile failure of a fluid or a
+//! Pressure cutoff (docs/theory.md section 7): cavitation or tensile failure of a fluid or a
 //! brittle solid. The pressure cannot fall below `min_pressure` (<= 0); a particle where
 //! the cutoff acts is marked failed (damage = 1), for the output.
 

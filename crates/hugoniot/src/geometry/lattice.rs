@@ -1,4 +1,4 @@
-//! The lattice fill (SCENARIO.md `[[bodies]]`: "The lattice is cut by the shape").
+//! The lattice fill (docs/scenario.md `[[bodies]]`: "The lattice is cut by the shape").
 
 use super::Shape;
 use rayon::prelude::*;
@@ -169,7 +169,7 @@ mod tests {
         assert_eq!(flyer.len(), 2000);
         let target = boxed(&[0.0, -50.0e-3], &[100.0e-3, 50.0e-3]);
         assert_eq!(lattice_fill(&target, 0.5e-3, None, 2).len(), 40000);
-        // VALIDATION.md V3: a circular hole of radius 20 mm at the target's centre.
+        // docs/validation.md V3: a circular hole of radius 20 mm at the target's centre.
         let hole = Shape::Sphere {
             center: vec![50.0e-3, 0.0],
             radius: 20.0e-3,

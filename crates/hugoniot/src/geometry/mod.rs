@@ -6,7 +6,7 @@
 //! - `dim` is the scenario's dimension, 1, 2 or 3. Vectors stored in a [`Shape`] have
 //!   `dim` components (checked by the scenario validator); a missing component reads as 0.
 //!
-//! The pieces, in the order a body is set up (SCENARIO.md `[[bodies]]`):
+//! The pieces, in the order a body is set up (docs/scenario.md `[[bodies]]`):
 //! 1. [`lattice_fill`]: cubic (square in 2D) lattice sites `origin + (i + 1/2) spacing`
 //!    covering the shape's [`Shape::bounding_box`], kept where [`Shape::contains`].
 //! 2. [`transform_points`]: rotation about the centroid, then translation.
@@ -21,7 +21,7 @@ pub use transform::{
     centroid, rigid_velocity, rotate_points, rotation_valid_in_2d, transform_points,
 };
 
-/// A body's shape (SCENARIO.md `[[bodies]] shape`). Coordinates in m; vectors have the
+/// A body's shape (docs/scenario.md `[[bodies]] shape`). Coordinates in m; vectors have the
 /// scenario's dimension (checked by the scenario validator).
 ///
 /// Membership rules ([`Shape::contains`]):

@@ -1,5 +1,5 @@
 //! Rigid transforms of a filled body: rotation about its centroid, translation, and the
-//! rigid-body velocity field of an initial spin (SCENARIO.md `[[bodies]]` `rotate`,
+//! rigid-body velocity field of an initial spin (docs/scenario.md `[[bodies]]` `rotate`,
 //! `translate`, `angular_velocity`).
 
 /// The mean of the points (zero for an empty slice).
@@ -86,7 +86,7 @@ pub fn rotate_points(
     }
 }
 
-/// The body transform of SCENARIO.md, applied after the lattice fill: first the optional
+/// The body transform of docs/scenario.md, applied after the lattice fill: first the optional
 /// rotation `(axis, degrees)` about the body's [`centroid`] (see [`rotate_points`] for the
 /// 1D/2D rules), then the translation (its first `dim` components; missing ones are 0).
 pub fn transform_points(

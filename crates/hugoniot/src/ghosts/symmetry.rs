@@ -1,5 +1,5 @@
-//! Symmetry planes through mirrored ghost particles (SCENARIO.md `[[symmetry_planes]]`,
-//! DESIGN.md: ghosts sit after the owned particles).
+//! Symmetry planes through mirrored ghost particles (docs/scenario.md `[[symmetry_planes]]`,
+//! docs/developer-guide.md: ghosts sit after the owned particles).
 //!
 //! Before each rate evaluation every owned particle within the kernel support of a plane
 //! is mirrored across it: x' = x - 2 ((x - P) . n) n, v' = R v, S' = R S R^T with

@@ -1,4 +1,4 @@
-//! Smoothing kernels with support radius 2h (PHYSICS.md section 3).
+//! Smoothing kernels with support radius 2h (docs/theory.md section 3).
 //!
 //! Each kernel is W(r, h) = sigma_d / h^d * f(q), q = r/h, with f vanishing at q = 2.
 //! `grad_i W_ij = dW/dr (r_ij, h_ij) * x_ij / r_ij` with x_ij = x_i - x_j, so the gradient

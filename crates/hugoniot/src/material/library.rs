@@ -11,7 +11,7 @@
 //! J/(kg K) (at constant volume; for the liquids cp ~ cv), viscosity Pa s, temperatures K.
 //!
 //! Sources:
-//! - Seed 000 (Al 2024 shock parameters, Table 1), seed 001 / VALIDATION.md V4 (steel, WSA),
+//! - Seed 000 (Al 2024 shock parameters, Table 1), seed 001 / docs/validation.md V4 (steel, WSA),
 //!   seed 002 (ABS, water), seed 003 (gelatine: Allaeys et al., citing their ref. 31).
 //! - D. J. Steinberg, "Equation of state and strength properties of selected materials",
 //!   LLNL report UCRL-MA-106439 (1991, rev. 1996): c0, s, gamma0, G0 of the metals, and the
@@ -127,7 +127,7 @@ pub fn all() -> Vec<Material> {
             Failure::None,
             0.0,
             "EOS: seed 000 Table 1 (Al 2024 shock parameters); G = 27.6 GPa, Y = 0.3 GPa as \
-             fixed in VALIDATION.md V2 (the seed gives none); cv: Johnson & Cook (1983) 2024-T351",
+             fixed in docs/validation.md V2 (the seed gives none); cv: Johnson & Cook (1983) 2024-T351",
         ),
         material(
             "al6061_t6",
@@ -172,7 +172,7 @@ pub fn all() -> Vec<Material> {
             }),
             Failure::None,
             0.0,
-            "VALIDATION.md V4 flyer steel (seed 001; constants as Steinberg 4340), elastic",
+            "docs/validation.md V4 flyer steel (seed 001; constants as Steinberg 4340), elastic",
         ),
         material(
             "wsa",
@@ -185,7 +185,7 @@ pub fn all() -> Vec<Material> {
             }),
             Failure::None,
             0.0,
-            "VALIDATION.md V4 tungsten sintered alloy target (seed 001), elastic-perfectly-\
+            "docs/validation.md V4 tungsten sintered alloy target (seed 001), elastic-perfectly-\
              plastic; cv: Johnson & Cook (1983) tungsten alloy",
         ),
         material(

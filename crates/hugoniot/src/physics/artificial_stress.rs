@@ -1,5 +1,5 @@
 //! Monaghan (2000) / Gray, Monaghan & Swift (2001) artificial stress against the tensile
-//! instability (PHYSICS.md section 8).
+//! instability (docs/theory.md section 8).
 //!
 //! For particle i, in the principal frame of its stress sigma_i (tension positive), each
 //! positive principal stress sigma'_aa gives R'_aa = -epsilon sigma'_aa / rho_i^2 (negative

@@ -20,7 +20,7 @@ struct Kin<const D: usize> {
     xsph_dv: [f64; D],
 }
 
-/// Compute, for every owned particle i (PHYSICS.md section 2):
+/// Compute, for every owned particle i (docs/theory.md section 2):
 ///
 /// - M_i = sum_j V_j (x_j - x_i) (x) grad_i W_ij and the corrected gradient
 ///   L_i grad_i W_ij with L_i = M_i^-T (Randles & Libersky 1996; Bonet & Lok 1999), so that

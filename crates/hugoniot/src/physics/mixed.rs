@@ -15,8 +15,9 @@
 //! shared scratch buffer (`Rates::neighbour_scalars`, which the f64 passes use for their
 //! records). On AVX2 eight neighbours' rows (four lines) are read as whole vectors and
 //! transposed into lanes (`transpose_rows`, `transpose_lines`): a sixth of the loads and
-//! stores of a gather value by value, which is what bounds the f64 passes (see the README,
-//! Performance, sessions 31 and 32). The lane loops run over whole vectors (`padded`).
+//! stores of a gather value by value, which is what bounds the f64 passes (see
+//! docs/performance.md and docs/decisions.md). The lane loops run over whole vectors
+//! (`padded`).
 //!
 //! The pair force is still exactly antisymmetric: x_ij, v_ij and every pair factor
 //! ((h_i + h_j)/2, rho_i rho_j, sigma_i + sigma_j, L_i/2 + L_j/2) round the same way for

@@ -1,4 +1,4 @@
-//! The SPH sums (PHYSICS.md section 2). Two gathers per rate evaluation:
+//! The SPH sums (docs/theory.md section 2). Two gathers per rate evaluation:
 //!
 //! - pass 1 (`kinematics`): the Randles-Libersky correction matrix, the density rate (or
 //!   summation density), the velocity gradient and the XSPH velocity;

@@ -1,4 +1,4 @@
-//! Pass 2: acceleration and energy rate (PHYSICS.md section 2, seed 000 eq. 12-15).
+//! Pass 2: acceleration and energy rate (docs/theory.md section 2, seed 000 eq. 12-15).
 
 use super::pair::{distance, pass2_pair, pass2_reciprocals, OwnTerms, PairIn};
 use super::{Rates, SphParams};
@@ -21,7 +21,7 @@ pub(crate) use crate::simd::CHUNK;
 ///
 /// This is the density-weighted (particle-volume) form of multi-material SPH (Monaghan
 /// 1992 eq. 3.3 family; Colagrossi & Landrini 2003; Hu & Adams 2006): for one material it
-/// is the same physics as PHYSICS.md's p_i/rho_i^2 + p_j/rho_j^2, but across an interface
+/// is the same physics as docs/theory.md's p_i/rho_i^2 + p_j/rho_j^2, but across an interface
 /// of very different densities it weights a neighbour by its volume m_j/rho_j rather than
 /// by m_j/rho_i, which cuts the interface defect of a Cu/Al impact from -45% to +8% and of
 /// Al/WSA from -77% to +15% (tests/it/impedance_mismatch.rs). The pair is still

@@ -1,5 +1,5 @@
 //! Monaghan artificial viscosity (Monaghan & Gingold 1983; seed 000 eq. 16-17;
-//! PHYSICS.md section 4).
+//! docs/theory.md section 4).
 
 /// Pi_ij = (-alpha cbar mu + beta mu^2) / rhobar when v_ij . x_ij < 0 (approaching), else 0,
 /// with mu = hbar (v_ij . x_ij) / (|x_ij|^2 + eta^2 hbar^2). Units: m^2/s^2 / (kg/m^3),

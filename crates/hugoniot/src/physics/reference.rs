@@ -1,6 +1,6 @@
 //! A slow, obvious reference of both pair passes, for tests only.
 //!
-//! Written straight from the equations (PHYSICS.md section 2; the doc comments of
+//! Written straight from the equations (docs/theory.md section 2; the doc comments of
 //! `kinematics::kinematics` and `momentum_energy::momentum_energy`): one particle at a time,
 //! one neighbour at a time, in scalar f64, with the kernels written piecewise as their
 //! papers give them (Monaghan & Lattanzio 1985; Wendland 1995 with the normalisations of

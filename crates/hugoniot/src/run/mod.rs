@@ -1,4 +1,4 @@
-//! A whole run: setup, the time loop, diagnostics and every output of SCENARIO.md
+//! A whole run: setup, the time loop, diagnostics and every output of docs/scenario.md
 //! "What a run writes". The CLI is a thin layer over `run`.
 //!
 //! - `outputs`: the output folder, `history.csv`, `probes.csv`, snapshots, profiles and

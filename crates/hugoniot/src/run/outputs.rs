@@ -1,4 +1,4 @@
-//! The files a run writes (SCENARIO.md "What a run writes"): the output folder and its
+//! The files a run writes (docs/scenario.md "What a run writes"): the output folder and its
 //! scenario echo, `history.csv`, `probes.csv`, the snapshots and their `snapshots.pvd`, the
 //! profiles, the walls' records (`contact::record`) and the checkpoints.
 

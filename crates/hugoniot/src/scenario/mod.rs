@@ -1,4 +1,4 @@
-//! Scenario files (SCENARIO.md): schema, defaults, validation with line and column.
+//! Scenario files (docs/scenario.md): schema, defaults, validation with line and column.
 //!
 //! [`parse`] / [`load`] turn TOML text into a validated, fully defaulted [`Scenario`]
 //! (refusing physics that is not implemented yet, see [`check_supported`]);

@@ -160,7 +160,7 @@ pub enum ContactModel {
     Penalty,
     Repulsive,
     /// Mirror ghosts of the particles near the wall (a free-slip rigid wall that holds
-    /// tension like a symmetry plane); an addition to SCENARIO.md's two models.
+    /// tension like a symmetry plane); an addition to docs/scenario.md's two models.
     Mirror,
 }
 
@@ -188,7 +188,7 @@ pub enum Follow {
     Point,
 }
 
-/// A field name as SCENARIO.md lists them. `Component(base, k)` is `velocity_x` etc.
+/// A field name as docs/scenario.md lists them. `Component(base, k)` is `velocity_x` etc.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Field {
     Pressure,

@@ -1,4 +1,4 @@
-//! TOML text -> validated `Scenario` (SCENARIO.md is the contract).
+//! TOML text -> validated `Scenario` (docs/scenario.md is the contract).
 //!
 //! The document is parsed with `toml::de::DeTable`, which keeps the byte span of every
 //! key and value, and walked by hand: each table first rejects unknown keys (with a

@@ -1,4 +1,4 @@
-//! Linear elastic (Hooke's law in the Jaumann rate form, PHYSICS.md section 6): the
+//! Linear elastic (Hooke's law in the Jaumann rate form, docs/theory.md section 6): the
 //! deviatoric stress follows dS/dt = 2G dev(edot) + rotation and never yields.
 
 use super::{check_shear_modulus, StrengthContext, StrengthModel, StrengthState};

@@ -1,4 +1,4 @@
-//! Elastic-perfectly-plastic (von Mises, PHYSICS.md section 6; seed 000 section 2.2): the
+//! Elastic-perfectly-plastic (von Mises, docs/theory.md section 6; seed 000 section 2.2): the
 //! Jaumann trial stress is returned radially to the constant yield stress Y
 //! ([`super::radial_return`]).
 

@@ -1,4 +1,4 @@
-//! Jaumann (co-rotational) rate update of the deviatoric stress (PHYSICS.md section 6;
+//! Jaumann (co-rotational) rate update of the deviatoric stress (docs/theory.md section 6;
 //! seed 000 section 2.2; seed 001 eq. 1 with the plastic term handled by the return).
 //!
 //! dS^ab/dt = 2G (edot^ab - delta^ab edot^cc / 3) + S^ac omega^bc + omega^ac S^cb,

@@ -1,4 +1,4 @@
-//! Johnson-Cook flow stress (PHYSICS.md section 6; G. R. Johnson and W. H. Cook, 7th Int.
+//! Johnson-Cook flow stress (docs/theory.md section 6; G. R. Johnson and W. H. Cook, 7th Int.
 //! Symp. Ballistics, 1983, eq. 1):
 //!
 //! Y = (A + B eps_p^n) (1 + C ln epsdot*) (1 - T*^m),

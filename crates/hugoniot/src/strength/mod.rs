@@ -1,4 +1,4 @@
-//! Deviatoric strength models (PHYSICS.md section 6): pure per-particle update functions.
+//! Deviatoric strength models (docs/theory.md section 6): pure per-particle update functions.
 //!
 //! Sign convention: tension positive; the Cauchy stress is sigma = -p I + S with S the
 //! deviatoric (traceless, symmetric) part, stored as [xx, yy, zz, xy, yz, zx] like
@@ -63,7 +63,7 @@ impl StrengthContext {
     }
 }
 
-/// A deviatoric strength model (PHYSICS.md section 6). The hook [`update`] calls, per
+/// A deviatoric strength model (docs/theory.md section 6). The hook [`update`] calls, per
 /// particle: the shear modulus at the state, the Jaumann step with it, then the model's
 /// plastic correction of the trial stress.
 pub trait StrengthModel: Model {
@@ -104,7 +104,7 @@ pub trait StrengthModel: Model {
 macro_rules! strength_registry {
     ($( $Variant:ident => $module:ident :: $Model:ident ),* $(,)?) => {
         crate::model_enum! {
-            /// Deviatoric strength model (PHYSICS.md section 6, SCENARIO.md
+            /// Deviatoric strength model (docs/theory.md section 6, docs/scenario.md
             /// `strength.model`); `None`: hydrodynamic, the deviatoric stress stays zero.
             enum Strength { @none None, $( $Variant => $module :: $Model ),* }
         }

@@ -1,4 +1,4 @@
-//! Power-law viscoplasticity (PHYSICS.md section 6; seed 001 eq. 1-2):
+//! Power-law viscoplasticity (docs/theory.md section 6; seed 001 eq. 1-2):
 //!
 //! epsdot_p = epsdot0 (sigma_eq / g(eps_p))^(1/m),
 //! g(eps_p) = sigma0 (1 - alpha (T - T0)) (1 + eps_p / eps0)^n.

@@ -1,4 +1,4 @@
-//! Von Mises radial return (PHYSICS.md section 6; seed 000 section 2.2).
+//! Von Mises radial return (docs/theory.md section 6; seed 000 section 2.2).
 //!
 //! With J2 = S:S/2 and sigma_eq = sqrt(3 J2) = sqrt(3/2 S:S): if sigma_eq > Y then
 //! S <- S Y / sigma_eq and the equivalent plastic strain grows by (sigma_eq - Y)/(3G).

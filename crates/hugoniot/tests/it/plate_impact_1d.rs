@@ -90,7 +90,7 @@ fn v1_conserves_momentum_and_energy() {
 
 #[test]
 fn plain_kernel_without_correction_shows_the_lattice_bias() {
-    // PHYSICS.md section 2: without the correction the cubic spline at h = 1.2 dx runs the
+    // docs/theory.md section 2: without the correction the cubic spline at h = 1.2 dx runs the
     // wave about 2% fast in 1D and puts the plateau high. The test pins that the correction
     // is what removes the wave-speed bias (both runs otherwise identical).
     let dx = 5e-5;

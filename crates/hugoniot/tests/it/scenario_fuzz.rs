@@ -1,6 +1,6 @@
 #![allow(clippy::result_large_err)]
 //! Fuzzing the scenario parser and validator (issue 7, item 6): arbitrary text, TOML built
-//! from a grammar of the keys of SCENARIO.md with values of every TOML type, and
+//! from a grammar of the keys of docs/scenario.md with values of every TOML type, and
 //! mutations of the shipped examples (examples/*.toml). The property: `parse` and
 //! `parse_unchecked` return Ok or Err and never panic, an error renders a non-empty
 //! message, what parses echoes back through `to_toml` to the same scenario, and every
@@ -103,7 +103,7 @@ fn check_ok(text: &str) {
 }
 
 // ---------------------------------------------------------------------------------------
-// The grammar: SCENARIO.md's tables, keys and enumerated values
+// The grammar: docs/scenario.md's tables, keys and enumerated values
 // ---------------------------------------------------------------------------------------
 
 /// Table headers: `[x]` for plain tables, `[[x]]` for arrays of tables.
@@ -129,7 +129,7 @@ const TABLES: &[&str] = &[
     "[[time]]",
 ];
 
-/// Every key of SCENARIO.md (top level, tables, models, shapes), and a few near misses.
+/// Every key of docs/scenario.md (top level, tables, models, shapes), and a few near misses.
 const KEYS: &[&str] = &[
     // top level
     "title",
@@ -957,7 +957,7 @@ proptest! {
         check(&String::from_utf8_lossy(&bytes))?;
     }
 
-    /// TOML-looking documents from the grammar of SCENARIO.md's keys.
+    /// TOML-looking documents from the grammar of docs/scenario.md's keys.
     #[test]
     fn grammar_documents(text in document()) {
         check(&text)?;

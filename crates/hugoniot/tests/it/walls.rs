@@ -1,4 +1,4 @@
-//! Rigid walls, penalty contact and symmetry planes (PHYSICS.md sections 9 and 12).
+//! Rigid walls, penalty contact and symmetry planes (docs/theory.md sections 9 and 12).
 #![allow(clippy::result_large_err)]
 
 use crate::common::*;
