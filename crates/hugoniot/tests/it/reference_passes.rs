@@ -43,7 +43,7 @@ fn flat2<const N: usize>(v: &[[[f64; N]; N]]) -> Vec<f64> {
 fn state<const D: usize>(text: &str, t: f64) -> Captured<D> {
     let mut sim = Simulation::<D>::new(&load(text)).unwrap();
     // Pass 1 apart (the fused loop computes pass 1 otherwise), as every path is compared.
-    sim.set_fused_passes(false);
+    sim.sph.set_fused_passes(false);
     advance_to(&mut sim, t);
     reference::arm_capture();
     sim.evaluate();
