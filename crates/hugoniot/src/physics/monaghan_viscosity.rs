@@ -4,8 +4,7 @@
 /// Pi_ij = (-alpha cbar mu + beta mu^2) / rhobar when v_ij . x_ij < 0 (approaching), else 0,
 /// with mu = hbar (v_ij . x_ij) / (|x_ij|^2 + eta^2 hbar^2). Units: m^2/s^2 / (kg/m^3),
 /// i.e. the same as p/rho^2. Returns (Pi_ij, mu_ij); mu_ij <= 0 where Pi is active.
-/// Symmetric in i, j: every argument is a pair mean or a pair product. The term is
-/// `pair::monaghan`'s, which the pair loops call with their reciprocals from one division.
+/// Symmetric in i, j: every argument is a pair mean or a pair product.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub fn pi_ij(
@@ -18,8 +17,28 @@ pub fn pi_ij(
     beta: f64,
     eta: f64,
 ) -> (f64, f64) {
-    let inv_den = 1.0 / (r2 + eta * eta * h_bar * h_bar);
-    super::pair::monaghan(vx, h_bar, inv_den, c_bar, 1.0 / rho_bar, alpha, beta)
+    // Branch-free: whether a pair approaches is close to a coin toss in a pair loop, and a
+    // mispredicted branch costs more than the division it would skip. mu = 0 (so Pi = 0)
+    // for a receding pair.
+    let mu = h_bar * vx.min(0.0) / (r2 + eta * eta * h_bar * h_bar);
+    ((-alpha * c_bar * mu + beta * mu * mu) / rho_bar, mu)
+}
+
+/// `pi_ij` with the two reciprocals given: inv_den = 1/(r^2 + eta^2 hbar^2) and
+/// inv_rho_bar = 1/rhobar (the pair loop gets them from one division with the others).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn pi_ij_inv(
+    vx: f64,
+    h_bar: f64,
+    inv_den: f64,
+    c_bar: f64,
+    inv_rho_bar: f64,
+    alpha: f64,
+    beta: f64,
+) -> (f64, f64) {
+    let mu = h_bar * vx.min(0.0) * inv_den;
+    ((-alpha * c_bar * mu + beta * mu * mu) * inv_rho_bar, mu)
 }
 
 /// One step of the Morris & Monaghan (1997) switch for particle i:
@@ -85,9 +104,8 @@ mod tests {
         let (p, mu) = pi_ij(-1.0, 1e-4, 0.012, 5000.0, 2785.0, 1.0, 1.0, 0.1);
         assert!(p > 0.0 && mu < 0.0);
         let mu_hand = -0.012 / (1e-4 + 0.01 * 0.012 * 0.012);
-        assert!((mu - mu_hand).abs() < 1e-15 * mu_hand.abs());
-        let p_hand = (5000.0 * -mu_hand + mu_hand * mu_hand) / 2785.0;
-        assert!((p - p_hand).abs() < 1e-14 * p_hand);
+        assert!((mu - mu_hand).abs() < 1e-15);
+        assert!((p - (5000.0 * -mu_hand + mu_hand * mu_hand) / 2785.0).abs() < 1e-12);
         assert_eq!(
             pi_ij(1.0, 1e-4, 0.012, 5000.0, 2785.0, 1.0, 1.0, 0.1),
             (0.0, 0.0)
