@@ -435,19 +435,12 @@ fn kernel_lanes<const D: usize, const GC: bool, const WS: bool>(
         let r = r2.sqrt();
         ln.r[q] = r;
         // 1/h_ij, 1/r, 1/rho_j (and, with WS, 1/rhobar) from one division.
-        let h = ln.h[q];
-        let r_s = if r > 0.0 { r } else { 1.0 };
-        let rho = ln.rho[q];
-        let rho_bar = if WS { 0.5 * (o.rho + rho) } else { 1.0 };
-        let hr = h * r_s;
-        let rr = rho * rho_bar;
-        let inv = 1.0 / (hr * rr);
-        let inv_hr = inv * rr;
-        let inv_rr = inv * hr;
-        ln.inv_h[q] = inv_hr * r_s;
-        ln.inv_r[q] = inv_hr * h;
-        ln.inv_rho[q] = inv_rr * rho_bar;
-        ln.inv_rho_bar[q] = inv_rr * rho;
+        let [inv_h, inv_r, inv_rho, inv_rho_bar] =
+            super::pair::pass1_reciprocals::<f64, WS>(r, ln.h[q], o.rho, ln.rho[q]);
+        ln.inv_h[q] = inv_h;
+        ln.inv_r[q] = inv_r;
+        ln.inv_rho[q] = inv_rho;
+        ln.inv_rho_bar[q] = inv_rho_bar;
     }
     k.w_and_grad_over_r_lanes(
         &ln.r[..len],
@@ -510,39 +503,9 @@ fn kernel_lanes<const D: usize, const GC: bool, const WS: bool>(
         }
         (ln.ss, ln.sx) = (ss, sx);
     }
-    // A row by row, and M, in loops of their own: the partial sums of all of them (15 x 8
-    // lanes in 3D) do not fit the registers of AVX2 together, and spilled, every sum is
-    // loaded and stored at every pair. A row of A is D x 8 lanes.
-    for a in 0..D {
-        let mut sa = ln.sa[a];
-        for blk in (0..end).step_by(W) {
-            for l in 0..W {
-                let q = blk + l;
-                let va = ln.vf[q] * ln.v[a][q];
-                for b in 0..D {
-                    sa[b][l] += va * ln.x[b][q];
-                }
-            }
-        }
-        ln.sa[a] = sa;
-    }
-    // Without the correction the sums of M are neither read nor written.
-    if GC {
-        let mut sm = ln.sm;
-        for blk in (0..end).step_by(W) {
-            for l in 0..W {
-                let q = blk + l;
-                let vf = ln.vf[q];
-                for a in 0..D {
-                    let xa = vf * ln.x[a][q];
-                    for b in a..D {
-                        sm[a][b][l] -= xa * ln.x[b][q];
-                    }
-                }
-            }
-        }
-        ln.sm = sm;
-    }
+    super::pair::pass1_sums::<f64, D, W, CHUNK, GC>(
+        &mut ln.sa, &mut ln.sm, &ln.vf, &ln.x, &ln.v, end,
+    );
 }
 
 lane_dispatch! {

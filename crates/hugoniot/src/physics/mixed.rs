@@ -31,8 +31,8 @@
 //! kernels other than the cubic spline, summation density, XSPH, the artificial stress,
 //! density diffusion and the viscosity switch.
 
-use super::momentum_energy::{comp, stress_block, CHUNK};
-use super::{Rates, SphParams};
+use super::momentum_energy::{stress_block, CHUNK};
+use super::{pair, Rates, SphParams};
 use crate::neighbors::NeighborList;
 use crate::particles::Particles;
 use crate::simd::denormals::FlushDenormals;
@@ -573,15 +573,12 @@ fn pass1_lanes<const D: usize, const GC: bool>(
         let r = r2.sqrt();
         // 1/h_ij, 1/r and 1/rho_j from one division.
         let h = 0.5 * (o.h + ln.row[H][q]);
-        let r_s = if r > 0.0 { r } else { 1.0 };
-        let rho = ln.row[RHO][q];
-        let hr = h * r_s;
-        let inv = 1.0 / (hr * rho);
-        let inv_hr = inv * rho;
+        let [inv_h, inv_r, inv_rho, _] =
+            pair::pass1_reciprocals::<T, false>(r, h, o.rho, ln.row[RHO][q]);
         ln.r[q] = r;
-        ln.inv_h[q] = inv_hr * r_s;
-        ln.inv_r[q] = inv_hr * h;
-        ln.inv_rho[q] = inv * hr;
+        ln.inv_h[q] = inv_h;
+        ln.inv_r[q] = inv_r;
+        ln.inv_rho[q] = inv_rho;
     }
     for q in 0..end {
         let f = cubic_grad_over_r::<D>(sigma, ln.r[q], ln.inv_h[q], ln.inv_r[q]);
@@ -595,35 +592,7 @@ fn pass1_lanes<const D: usize, const GC: bool>(
             ln.v[a][q] = 0.0;
         }
     }
-    for a in 0..D {
-        let mut sa = ln.sa[a];
-        for blk in (0..end).step_by(W) {
-            for l in 0..W {
-                let q = blk + l;
-                let va = ln.vf[q] * ln.v[a][q];
-                for b in 0..D {
-                    sa[b][l] += va * ln.x[b][q];
-                }
-            }
-        }
-        ln.sa[a] = sa;
-    }
-    if GC {
-        let mut sm = ln.sm;
-        for blk in (0..end).step_by(W) {
-            for l in 0..W {
-                let q = blk + l;
-                let vf = ln.vf[q];
-                for a in 0..D {
-                    let xa = vf * ln.x[a][q];
-                    for b in a..D {
-                        sm[a][b][l] -= xa * ln.x[b][q];
-                    }
-                }
-            }
-        }
-        ln.sm = sm;
-    }
+    pair::pass1_sums::<T, D, W, CHUNK, GC>(&mut ln.sa, &mut ln.sm, &ln.vf, &ln.x, &ln.v, end);
 }
 
 /// A and M (symmetric; with GC) from pass 1's partial sums (`wide_sum`, vectorised: 240
@@ -812,22 +781,13 @@ fn pass2_lanes<const D: usize, const GC: bool, const STR: bool, const WL: bool>(
         ln.r[q] = r;
         // Every reciprocal of the pair from one division, as in the f64 pass.
         let h = 0.5 * (o.h + ln.row[H][q]);
-        let r_s = if r > 0.0 { r } else { 1.0 };
-        let den = r2 + k.eta2 * h * h;
         let rho_bar = 0.5 * (o.rho + ln.row[RHO][q]);
-        let rr = o.rho * ln.row[RHO][q];
-        let hr = h * r_s;
-        let db = den * rho_bar;
-        let c = hr * db;
-        let inv = 1.0 / (c * rr);
-        let inv_c = inv * rr;
-        let inv_hr = inv_c * db;
-        let inv_db = inv_c * hr;
-        ln.inv_rr[q] = inv * c;
-        ln.inv_h[q] = inv_hr * r_s;
-        ln.inv_r[q] = inv_hr * h;
-        ln.inv_den[q] = inv_db * rho_bar;
-        ln.inv_rho_bar[q] = inv_db * den;
+        let rc = pair::pass2_reciprocals(r2, r, h, k.eta2, o.rho, ln.row[RHO][q], rho_bar);
+        ln.inv_rr[q] = rc.inv_rr;
+        ln.inv_h[q] = rc.inv_h;
+        ln.inv_r[q] = rc.inv_r;
+        ln.inv_den[q] = rc.inv_den;
+        ln.inv_rho_bar[q] = rc.inv_rho_bar;
     }
     // (The kernel in a loop of its own: inside the next one it keeps that from vectorising.)
     for q in 0..end {
@@ -870,60 +830,23 @@ fn pair_terms<const D: usize, const GC: bool, const STR: bool, const WL: bool>(
 ) {
     let len = len.min(CHUNK);
     for q in 0..len {
-        let f = ln.f[q];
-        let mut g: [T; D] = std::array::from_fn(|a| f * ln.x[a][q]);
-        if GC {
-            let mut gc = [0.0; D];
-            for a in 0..D {
-                let mut s = 0.0;
-                for b in 0..D {
-                    let li = o.l[a.min(b)][a.max(b)];
-                    s += (li + ln.row[COR + comp(a, b)][q]) * g[b];
-                }
-                gc[a] = s;
-            }
-            g = gc;
-        }
-        let mut vx = 0.0;
-        for a in 0..D {
-            vx += ln.v[a][q] * ln.x[a][q];
-        }
-        let h = 0.5 * (o.h + ln.row[H][q]);
-        let c_bar = 0.5 * (o.c + ln.row[C][q]);
-        let mu = h * vx.min(0.0) * ln.inv_den[q];
-        let pi = (-k.alpha * c_bar * mu + k.beta * mu * mu) * ln.inv_rho_bar[q];
-        let m = ln.row[M][q];
-        let mut vg = 0.0;
-        for a in 0..D {
-            vg += ln.v[a][q] * g[a];
-        }
-        if STR {
-            let w = m * ln.inv_rr[q];
-            let mut work = 0.0;
-            for a in 0..D {
-                let mut t = 0.0;
-                for b in 0..D {
-                    let si = o.sig[a.min(b)][a.max(b)];
-                    t += (si + ln.row[SIG + comp(a, b)][q]) * g[b];
-                    work += o.sig[a][b] * ln.v[a][q] * g[b];
-                }
-                ln.acc[a][q] = w * t - m * pi * g[a];
-            }
-            ln.de[q] = -w * work + 0.5 * (m * pi) * vg;
-        } else {
-            let fp = m * ((o.p + ln.row[SIG][q]) * ln.inv_rr[q] + pi);
-            for a in 0..D {
-                ln.acc[a][q] = 0.0 - fp * g[a];
-            }
-            ln.de[q] = m * (o.p * ln.inv_rr[q] + 0.5 * pi) * vg;
-        }
+        let (g, pi) = pair::pass2_pair!(
+            T, D, GC, STR;
+            own: o, lane: q;
+            x: ln.x, v: ln.v;
+            f: ln.f[q], m: ln.row[M][q], h: 0.5 * (o.h + ln.row[H][q]),
+            c_bar: 0.5 * (o.c + ln.row[C][q]),
+            inv_den: ln.inv_den[q], inv_rho_bar: ln.inv_rho_bar[q], inv_rr: ln.inv_rr[q],
+            alpha: k.alpha, beta: k.beta;
+            l_j: (ln.row, COR), s_j: (ln.row, SIG), p_j: ln.row[SIG][q];
+            acc: ln.acc, de: ln.de, mu: ln.mu,
+        );
         if WL {
+            let m = ln.row[M][q];
             for a in 0..D {
                 ln.av[a][q] = m * pi * g[a];
             }
         }
-        // (Only the pairs within the support count for the time step.)
-        ln.mu[q] = if f != 0.0 { mu } else { 0.0 };
     }
 }
 
@@ -1120,10 +1043,7 @@ mod tests {
             }
         }
         let idx: Vec<u32> = (0..61).map(|q| (q * 37 % n) as u32).collect();
-        for isa in [
-            crate::simd::isa::Isa::Baseline,
-            crate::simd::isa::Isa::Avx2,
-        ] {
+        for isa in [crate::simd::isa::Isa::Baseline, crate::simd::isa::Isa::Avx2] {
             crate::simd::isa::force_isa(Some(isa));
             let mut out = Box::new([[-1.0; CHUNK]; 16]);
             // SAFETY: indices below n.
@@ -1170,10 +1090,7 @@ mod tests {
                 l: [[0.0; D]; D],
             };
             let idx: Vec<u32> = (0..61).map(|q| (q * 37 % n) as u32).collect();
-            for isa in [
-                crate::simd::isa::Isa::Baseline,
-                crate::simd::isa::Isa::Avx2,
-            ] {
+            for isa in [crate::simd::isa::Isa::Baseline, crate::simd::isa::Isa::Avx2] {
                 crate::simd::isa::force_isa(Some(isa));
                 let mut dx = Box::new([[-1.0; CHUNK]; D]);
                 let mut dv = Box::new([[-1.0; CHUNK]; D]);

@@ -17,6 +17,7 @@ pub mod momentum_energy;
 #[cfg(target_arch = "x86_64")]
 mod momentum_energy_avx512;
 pub mod monaghan_viscosity;
+pub(crate) mod pair;
 #[doc(hidden)]
 pub mod reference;
 

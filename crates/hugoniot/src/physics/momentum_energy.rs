@@ -1,6 +1,6 @@
 //! Pass 2: acceleration and energy rate (docs/theory.md section 2, seed 000 eq. 12-15).
 
-use super::monaghan_viscosity::pi_ij_inv;
+use super::pair;
 use super::{Rates, SphParams};
 use crate::kernel::Kernel;
 /// The component of sigma (or L) stored as [xx, yy, zz, xy, yz, zx] at row a, column b.
@@ -387,23 +387,12 @@ fn lane_arithmetic<
         // dozen products): 1/h_ij, 1/r, 1/(r^2 + eta^2 h_ij^2) (the viscosity's mu),
         // 1/rhobar and 1/(rho_i rho_j). Each factor is symmetric in i, j bit for bit, and
         // so is every reciprocal: the pair force stays exactly antisymmetric.
-        let h = ln.h[q];
-        let r_s = if r > 0.0 { r } else { 1.0 };
-        let den = r2 + eta2 * h * h;
-        let rho_bar = ln.rho_bar[q];
-        let rr = o.rho * ln.rho[q];
-        let hr = h * r_s;
-        let db = den * rho_bar;
-        let c = hr * db;
-        let inv = 1.0 / (c * rr);
-        let inv_c = inv * rr;
-        let inv_hr = inv_c * db;
-        let inv_db = inv_c * hr;
-        ln.inv_rr[q] = inv * c;
-        ln.inv_h[q] = inv_hr * r_s;
-        ln.inv_r[q] = inv_hr * h;
-        ln.inv_den[q] = inv_db * rho_bar;
-        ln.inv_rho_bar[q] = inv_db * den;
+        let rc = pair::pass2_reciprocals(r2, r, ln.h[q], eta2, o.rho, ln.rho[q], ln.rho_bar[q]);
+        ln.inv_rr[q] = rc.inv_rr;
+        ln.inv_h[q] = rc.inv_h;
+        ln.inv_r[q] = rc.inv_r;
+        ln.inv_den[q] = rc.inv_den;
+        ln.inv_rho_bar[q] = rc.inv_rho_bar;
     }
     if XS {
         k.w_and_grad_over_r_lanes(
@@ -423,71 +412,16 @@ fn lane_arithmetic<
         );
     }
     for q in 0..len {
-        let f = ln.f[q];
-        let mut g: [f64; D] = std::array::from_fn(|a| f * ln.x[a][q]);
-        if GC {
-            let mut gc = [0.0; D];
-            // (L_i + L_j)/2 as L_i/2 + L_j/2 (the same bits: halving is exact). Both are
-            // symmetric: the upper triangle of each, so that an entry and its mirror share
-            // one sum.
-            for a in 0..D {
-                let mut s = 0.0;
-                for b in 0..D {
-                    let li = o.l[a.min(b)][a.max(b)];
-                    s += (li + ln.l[comp(a, b)][q]) * g[b];
-                }
-                gc[a] = s;
-            }
-            g = gc;
-        }
-        let mut vx = 0.0;
-        for a in 0..D {
-            vx += ln.v[a][q] * ln.x[a][q];
-        }
-        let (pi, mu) = pi_ij_inv(
-            vx,
-            ln.h[q],
-            ln.inv_den[q],
-            ln.c_bar[q],
-            ln.inv_rho_bar[q],
-            ln.alpha[q],
-            ln.beta[q],
+        let (g, pi) = pair::pass2_pair!(
+            f64, D, GC, STR;
+            own: o, lane: q;
+            x: ln.x, v: ln.v;
+            f: ln.f[q], m: ln.m[q], h: ln.h[q], c_bar: ln.c_bar[q],
+            inv_den: ln.inv_den[q], inv_rho_bar: ln.inv_rho_bar[q], inv_rr: ln.inv_rr[q],
+            alpha: ln.alpha[q], beta: ln.beta[q];
+            l_j: (ln.l, 0), s_j: (ln.s, 0), p_j: ln.p[q];
+            acc: ln.acc, de: ln.de, mu: ln.mu,
         );
-        let m = ln.m[q];
-        let mut vg = 0.0;
-        for a in 0..D {
-            vg += ln.v[a][q] * g[a];
-        }
-        if STR {
-            // Full stress sigma = -p I + S (tension positive):
-            //   a_i^a += m_j (sigma_i^ab + sigma_j^ab)/(rho_i rho_j) G^b - m_j Pi G^a
-            //   de_i  += -m_j sigma_i^ab v_ij^a G^b/(rho_i rho_j) + m_j Pi/2 v_ij . G
-            let w = m * ln.inv_rr[q];
-            let mut work = 0.0;
-            for a in 0..D {
-                let mut t = 0.0;
-                for b in 0..D {
-                    // (sigma_i symmetric: its upper triangle, so that mirrors share a sum.)
-                    let si = o.sig[a.min(b)][a.max(b)];
-                    t += (si + ln.s[comp(a, b)][q]) * g[b];
-                    work += o.sig[a][b] * ln.v[a][q] * g[b];
-                }
-                ln.acc[a][q] = w * t - m * pi * g[a];
-            }
-            // (0.5 (m pi): the bits of (0.5 m) pi, halving being exact, and m pi is the
-            // acceleration's.)
-            ln.de[q] = -w * work + 0.5 * (m * pi) * vg;
-        } else {
-            let fp = m * ((o.p + ln.p[q]) * ln.inv_rr[q] + pi);
-            for a in 0..D {
-                ln.acc[a][q] = 0.0 - fp * g[a];
-            }
-            ln.de[q] = m * (o.p * ln.inv_rr[q] + 0.5 * pi) * vg;
-        }
-        // The largest mu (for the time step) is over the pairs within the support (a list
-        // may hold pairs beyond it, see `NeighborList::update`): every other term of such a
-        // pair is 0, as the kernel factor f is, but its mu is not.
-        ln.mu[q] = if f != 0.0 { mu } else { 0.0 };
         ln.pi[q] = pi;
         for a in 0..D {
             ln.g[a][q] = g[a];

@@ -37,8 +37,7 @@ pub fn pi_ij_inv(
     alpha: f64,
     beta: f64,
 ) -> (f64, f64) {
-    let mu = h_bar * vx.min(0.0) * inv_den;
-    ((-alpha * c_bar * mu + beta * mu * mu) * inv_rho_bar, mu)
+    super::pair::monaghan(vx, h_bar, inv_den, c_bar, inv_rho_bar, alpha, beta)
 }
 
 /// One step of the Morris & Monaghan (1997) switch for particle i:
