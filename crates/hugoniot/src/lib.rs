@@ -18,6 +18,7 @@ pub mod contact;
 pub mod diagnostics;
 pub mod eos;
 pub mod failure;
+pub mod fe;
 pub mod geometry;
 pub mod ghosts;
 pub mod integrate;

@@ -7,6 +7,7 @@ mod common;
 
 mod allocation;
 mod docs_keys;
+mod fe_element;
 mod fused_passes;
 mod impedance_mismatch;
 mod mixed_precision;
