@@ -17,7 +17,20 @@ pub fn build_particles<const D: usize>(loaded: &Loaded) -> Result<Particles<D>, 
     let mut p = Particles::<D>::default();
     let mut spacing_of = Vec::new();
     let mut estimate = 0.0;
+    let sph_body = |body: &crate::scenario::Body| {
+        matches!(body.discretization, crate::scenario::Discretization::Sph)
+    };
+    if !sc.bodies.iter().any(sph_body) {
+        return Err(loaded.spans.error(
+            "bodies",
+            "every body is a finite-element body: a scenario needs at least one SPH body",
+            Some("finite-element bodies run coupled to SPH bodies ([[contacts]])".into()),
+        ));
+    }
     for (b, body) in sc.bodies.iter().enumerate() {
+        if !sph_body(body) {
+            continue;
+        }
         // Refuse before allocating: a lattice of this many sites would not fit in memory.
         let (lo, hi) = body.shape.bounding_box(D);
         let sites: f64 = (0..D)
@@ -36,6 +49,9 @@ pub fn build_particles<const D: usize>(loaded: &Loaded) -> Result<Particles<D>, 
         }
     }
     for (b, body) in sc.bodies.iter().enumerate() {
+        if !sph_body(body) {
+            continue;
+        }
         let mat = &sc.materials[body.material];
         let mut pts =
             geometry::lattice_fill(&body.shape, body.spacing, body.lattice_origin.as_deref(), D);

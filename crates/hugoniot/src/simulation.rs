@@ -5,7 +5,8 @@
 //! step whose data flow `system` describes. It names no model: the constitutive updates
 //! (EOS, strength, failure) are the SPH system's, and are at the end of this file.
 
-use crate::contact::{walls::ContactParams, Contact};
+use crate::contact::{sph_fe::SphFeContact, walls::ContactParams, Contact};
+use crate::fe::{ElementFailure, FeBody};
 use crate::scenario::{Loaded, ScenarioError};
 use crate::strength::{self, StrengthContext, StrengthState};
 use crate::system::{sph::SphSystem, System};
@@ -29,6 +30,15 @@ pub struct Simulation<const D: usize> {
     pub sph: SphSystem<D>,
     /// The rigid walls and what they did.
     pub contact: Contact<D>,
+    /// The finite-element bodies (3D only; docs/theory.md section 15).
+    pub fe: Vec<FeBody>,
+    /// The penalty contacts between SPH and FE bodies.
+    pub fe_contacts: Vec<SphFeContact>,
+    /// Each FE body's element dilatation rates tr(D) of the last update, 1/s (the step's
+    /// bulk-viscosity share).
+    fe_div: Vec<Vec<f64>>,
+    /// An FE element that inverted during the last evaluation.
+    fe_failure: Option<(usize, ElementFailure)>,
     /// Simulated time, s.
     pub time: f64,
     pub steps: u64,
@@ -59,6 +69,10 @@ impl<const D: usize> Simulation<D> {
         let mut sim = Simulation {
             sph,
             contact,
+            fe: Vec::new(),
+            fe_contacts: Vec::new(),
+            fe_div: Vec::new(),
+            fe_failure: None,
             time: 0.0,
             steps: 0,
             dt_stable: 0.0,
@@ -67,6 +81,7 @@ impl<const D: usize> Simulation<D> {
             step_dt: 0.0,
             stage_times: StageTimes::default(),
         };
+        sim.add_scenario_fe_bodies(loaded)?;
         sim.sph.update_eos();
         sim.contact
             .set_reference_speeds(&sim.sph.particles.sound_speed);
@@ -183,20 +198,124 @@ impl<const D: usize> Simulation<D> {
             &sph.rates.acc_wall_av,
             &mut sph.rates.acc,
         );
+        // The FE bodies' element update over the step (their nodes drifted with the
+        // particles), then the contact between particles and faces.
+        if self.step_dt > 0.0 {
+            for (k, b) in self.fe.iter_mut().enumerate() {
+                match b.update(self.step_dt) {
+                    Ok(div) => self.fe_div[k] = div,
+                    Err(e) => self.fe_failure = Some((k, e)),
+                }
+            }
+        }
+        for c in &mut self.fe_contacts {
+            let p = &sph.particles;
+            c.apply(
+                &p.x,
+                &p.mass,
+                &p.body,
+                n,
+                &mut self.fe[c.fe_body],
+                prm.dt,
+                &mut sph.rates.acc,
+            );
+        }
         sph.finish_evaluation(n);
         self.stage_times.pass2 += clock.lap();
     }
 
-    /// Energies of the particles, with the energy given to the walls.
+    /// Energies of the particles and the FE bodies, with the energy given to the walls,
+    /// the hourglass work and the energy held by the SPH-FE penalty springs.
     pub fn energies(&self) -> crate::diagnostics::Energies {
         let mut e = self.sph.energies();
         e.contact_work = self.contact.work;
+        for b in &self.fe {
+            e.kinetic += b.kinetic_energy();
+            e.internal += b.internal_energy();
+            e.hourglass += b.hourglass_energy;
+        }
+        e.contact_work += self
+            .fe_contacts
+            .iter()
+            .map(|c| c.spring_energy)
+            .sum::<f64>();
         e
+    }
+
+    /// The scenario's finite-element bodies (meshed, placed and set moving as the SPH
+    /// bodies are) and their contacts with SPH bodies.
+    fn add_scenario_fe_bodies(&mut self, loaded: &Loaded) -> Result<(), ScenarioError> {
+        use crate::scenario::Discretization;
+        let sc = &loaded.scenario;
+        let mut index = vec![usize::MAX; sc.bodies.len()];
+        for (bi, b) in sc.bodies.iter().enumerate() {
+            let Discretization::FeHex(f) = &b.discretization else {
+                continue;
+            };
+            let mut mesh = crate::fe::mesh::HexMesh::of_shape(&b.shape, f.layers, f.size)
+                .ok_or_else(|| {
+                    loaded.spans.error(
+                        &format!("bodies[{bi}].shape"),
+                        "an fe_hex body meshes a `box` or a `shell`",
+                        None,
+                    )
+                })?;
+            let rotate = b.rotate.as_ref().map(|r| (r.axis.as_slice(), r.degrees));
+            crate::geometry::transform_points(&mut mesh.nodes, rotate, &b.translate, 3);
+            mesh.orient();
+            let mat = sc.materials[b.material].clone();
+            let mut body = FeBody::new(
+                &b.name,
+                mat,
+                mesh,
+                b.temperature,
+                f.hourglass,
+                Default::default(),
+            )
+            .map_err(|e| {
+                loaded.spans.error(
+                    &format!("bodies[{bi}].shape"),
+                    format!("body `{}`: {e}", b.name),
+                    None,
+                )
+            })?;
+            let centre = crate::geometry::centroid(&body.x);
+            for n in 0..body.len() {
+                let w =
+                    crate::geometry::rigid_velocity(&body.x[n], &centre, &b.angular_velocity, 3);
+                body.v[n] = std::array::from_fn(|a| b.velocity[a] + w[a]);
+            }
+            for el in &mut body.elements {
+                el.e = b.internal_energy;
+            }
+            index[bi] = self.add_fe_body(body);
+        }
+        for c in &sc.contacts {
+            self.fe_contacts.push(SphFeContact::new(
+                c.sph as u16,
+                index[c.fe],
+                c.stiffness,
+                c.gap,
+            ));
+        }
+        Ok(())
+    }
+
+    /// Adds a finite-element body (3D only) and returns its index in `fe`.
+    pub fn add_fe_body(&mut self, body: FeBody) -> usize {
+        assert!(D == 3, "finite-element bodies are three-dimensional");
+        self.fe_div.push(vec![0.0; body.elements.len()]);
+        self.fe.push(body);
+        self.dt_stable = self.stable_dt();
+        self.fe.len() - 1
     }
 
     /// The stable step at the current state (including dt_max).
     pub fn stable_dt(&self) -> f64 {
-        let (dt, _) = self.limiting_particle();
+        let (mut dt, _) = self.limiting_particle();
+        for (b, div) in self.fe.iter().zip(&self.fe_div) {
+            dt = dt.min(b.stable_dt(self.cfl, div).0);
+        }
         // Stiff penalty walls (stiffness > 1) cut the step of the particles in contact.
         let dt = self.contact.limit_dt(dt, &self.sph.particles, self.cfl);
         match self.dt_max {
@@ -211,6 +330,10 @@ impl<const D: usize> Simulation<D> {
         self.sph.constitutive_start(dt);
         self.stage_times.constitutive += clock.lap();
         self.sph.kick_drift(dt);
+        for b in &mut self.fe {
+            b.kick(dt);
+            b.drift(dt);
+        }
         self.contact.begin_step();
         self.stage_times.integration += clock.lap();
         self.step_dt = dt;
@@ -218,6 +341,9 @@ impl<const D: usize> Simulation<D> {
         self.step_dt = 0.0;
         clock.lap(); // evaluate timed its own stages
         self.sph.kick(dt);
+        for b in &mut self.fe {
+            b.kick(dt);
+        }
         self.contact
             .end_step(dt, &self.sph.half.v, &self.sph.particles.mass);
         self.stage_times.integration += clock.lap();
@@ -227,6 +353,20 @@ impl<const D: usize> Simulation<D> {
         self.time += dt;
         self.steps += 1;
         self.sph.check_state()?;
+        if let Some((k, e)) = self.fe_failure.take() {
+            let c = &self.fe[k].mesh.elements[e.element];
+            let centre: Vec<f64> = (0..3)
+                .map(|a| c.iter().map(|&n| self.fe[k].x[n as usize][a]).sum::<f64>() / 8.0)
+                .collect();
+            return Err(Instability {
+                particle: e.element,
+                body: usize::MAX - k,
+                quantity: e.quantity,
+                value: e.value,
+                position: centre,
+                neighbours: 0,
+            });
+        }
         self.dt_stable = self.stable_dt();
         self.stage_times.integration += clock.lap();
         Ok(())

@@ -13,6 +13,7 @@
 //! over the two half-kicks. `limit_dt` cuts the stable step for stiff penalty walls.
 
 pub mod record;
+pub mod sph_fe;
 pub mod walls;
 
 use crate::ghosts::symmetry::{Plane, Symmetry};

@@ -23,11 +23,13 @@ pub struct Energies {
     pub elastic: f64,
     /// Work done by contact forces (walls), J.
     pub contact_work: f64,
+    /// Work done against the hourglass forces of the FE bodies, J.
+    pub hourglass: f64,
 }
 
 impl Energies {
     pub fn total(&self) -> f64 {
-        self.kinetic + self.internal + self.contact_work
+        self.kinetic + self.internal + self.contact_work + self.hourglass
     }
 }
 
@@ -65,6 +67,7 @@ pub fn energies<const D: usize>(p: &Particles<D>, materials: &[Material]) -> Ene
         internal,
         elastic,
         contact_work: 0.0,
+        hourglass: 0.0,
     }
 }
 

@@ -182,6 +182,38 @@ impl HexMesh {
         mesh
     }
 
+    /// The structured mesh of a scenario shape: a `box` with elements of edge at most
+    /// `size`, a `shell` with `layers` elements through its wall and faces of about
+    /// `size` along its mid-surface; None for other shapes.
+    pub fn of_shape(shape: &crate::geometry::Shape, layers: usize, size: f64) -> Option<HexMesh> {
+        use crate::geometry::Shape;
+        match shape {
+            Shape::Box { min, max } if min.len() == 3 => Some(HexMesh::block_of_size(
+                [min[0], min[1], min[2]],
+                [max[0], max[1], max[2]],
+                size,
+            )),
+            Shape::Shell {
+                center,
+                outer_radius,
+                thickness,
+            } if center.len() == 3 => {
+                let r_mid = outer_radius - 0.5 * thickness;
+                let per_edge = (std::f64::consts::FRAC_PI_2 * r_mid / size)
+                    .round()
+                    .max(1.0) as usize;
+                Some(HexMesh::spherical_shell(
+                    [center[0], center[1], center[2]],
+                    outer_radius - thickness,
+                    *outer_radius,
+                    layers,
+                    per_edge,
+                ))
+            }
+            _ => None,
+        }
+    }
+
     /// Reorders every element of negative volume (a mirror image of the node order) into
     /// the positive order.
     pub fn orient(&mut self) {

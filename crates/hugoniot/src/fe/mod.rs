@@ -11,6 +11,7 @@
 pub mod body;
 pub mod hex;
 pub mod mesh;
+pub mod output;
 
 pub use body::{BulkViscosity, Element, ElementFailure, FeBody, Hourglass, HourglassModel};
 pub use mesh::{HexMesh, MeshError};

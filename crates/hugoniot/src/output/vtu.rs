@@ -227,6 +227,139 @@ pub fn write_vtu(
     w.commit()
 }
 
+/// Write a hexahedral mesh snapshot to `path` atomically (a finite-element body): VTK
+/// hexahedra (cell type 12) over `points`, with `point_fields` on the nodes and
+/// `cell_fields` on the elements, in the particle snapshots' appended raw binary layout.
+pub fn write_hex_vtu(
+    path: &Path,
+    points: &[[f64; 3]],
+    cells: &[[u32; 8]],
+    point_fields: &[VtuField],
+    cell_fields: &[VtuField],
+    time: f64,
+) -> io::Result<()> {
+    let (n, m) = (points.len(), cells.len());
+    for (f, count, what) in point_fields
+        .iter()
+        .map(|f| (f, n, "points"))
+        .chain(cell_fields.iter().map(|f| (f, m, "cells")))
+    {
+        if f.components == 0 || f.data.len() != count * f.components {
+            return Err(io::Error::new(
+                io::ErrorKind::InvalidInput,
+                format!(
+                    "{}: field `{}` has {} values, expected {count} {what} x {} components",
+                    path.display(),
+                    f.name,
+                    f.data.len(),
+                    f.components
+                ),
+            ));
+        }
+    }
+    let mut offset = 0u64;
+    let mut next = |bytes: u64| {
+        let o = offset;
+        offset += 8 + bytes;
+        o
+    };
+    let pf: Vec<u64> = point_fields
+        .iter()
+        .map(|f| next(f.data.byte_len()))
+        .collect();
+    let cf: Vec<u64> = cell_fields
+        .iter()
+        .map(|f| next(f.data.byte_len()))
+        .collect();
+    let (n64, m64) = (n as u64, m as u64);
+    let points_offset = next(24 * n64);
+    let conn_offset = next(64 * m64);
+    let offs_offset = next(8 * m64);
+    let types_offset = next(m64);
+    let mut xml = String::new();
+    let _ = writeln!(xml, "<?xml version=\"1.0\"?>");
+    let _ = writeln!(
+        xml,
+        "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">"
+    );
+    let _ = writeln!(xml, "  <UnstructuredGrid>");
+    let _ = writeln!(xml, "    <FieldData>");
+    let _ = writeln!(
+        xml,
+        "      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">{time:?}</DataArray>"
+    );
+    let _ = writeln!(xml, "    </FieldData>");
+    let _ = writeln!(
+        xml,
+        "    <Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{m}\">"
+    );
+    for (tag, fields, offs) in [
+        ("PointData", point_fields, &pf),
+        ("CellData", cell_fields, &cf),
+    ] {
+        let _ = writeln!(xml, "      <{tag}>");
+        for (f, o) in fields.iter().zip(offs.iter()) {
+            let _ = writeln!(
+                xml,
+                "        <DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"appended\" offset=\"{o}\"/>",
+                f.data.type_name(),
+                xml_escape(f.name),
+                f.components
+            );
+        }
+        let _ = writeln!(xml, "      </{tag}>");
+    }
+    let _ = writeln!(xml, "      <Points>");
+    let _ = writeln!(
+        xml,
+        "        <DataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\" format=\"appended\" offset=\"{points_offset}\"/>"
+    );
+    let _ = writeln!(xml, "      </Points>");
+    let _ = writeln!(xml, "      <Cells>");
+    for (name, ty, o) in [
+        ("connectivity", "Int64", conn_offset),
+        ("offsets", "Int64", offs_offset),
+        ("types", "UInt8", types_offset),
+    ] {
+        let _ = writeln!(
+            xml,
+            "        <DataArray type=\"{ty}\" Name=\"{name}\" format=\"appended\" offset=\"{o}\"/>"
+        );
+    }
+    let _ = writeln!(xml, "      </Cells>");
+    let _ = writeln!(xml, "    </Piece>");
+    let _ = writeln!(xml, "  </UnstructuredGrid>");
+    let _ = write!(xml, "  <AppendedData encoding=\"raw\">\n   _");
+    let mut w = AtomicWriter::create(path)?;
+    let body = |w: &mut AtomicWriter| -> io::Result<()> {
+        w.write_all(xml.as_bytes())?;
+        for f in point_fields.iter().chain(cell_fields) {
+            w.write_all(&f.data.byte_len().to_le_bytes())?;
+            match f.data {
+                VtuData::F64(d) => write_le(w, d.iter().map(|x| x.to_le_bytes()))?,
+                VtuData::I32(d) => write_le(w, d.iter().map(|x| x.to_le_bytes()))?,
+            }
+        }
+        w.write_all(&(24 * n64).to_le_bytes())?;
+        write_le(
+            w,
+            points
+                .iter()
+                .flat_map(|p| p.iter())
+                .map(|x| x.to_le_bytes()),
+        )?;
+        w.write_all(&(64 * m64).to_le_bytes())?;
+        write_le(w, cells.iter().flatten().map(|&c| (c as i64).to_le_bytes()))?;
+        w.write_all(&(8 * m64).to_le_bytes())?;
+        write_le(w, (1..=m64 as i64).map(|i| (8 * i).to_le_bytes()))?;
+        w.write_all(&m64.to_le_bytes())?;
+        write_le(w, std::iter::repeat_n([12u8], m))?;
+        w.write_all(b"\n  </AppendedData>\n</VTKFile>\n")
+    };
+    body(&mut w).map_err(|e| with_path(path, e))?;
+    w.commit()
+}
+
 /// The attributes of every `<DataArray ...>` tag in `xml`, each with the byte position of
 /// the tag.
 fn data_array_tags(xml: &str) -> Vec<(usize, Vec<(String, String)>)> {

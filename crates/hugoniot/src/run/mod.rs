@@ -175,7 +175,14 @@ fn run_dim<const D: usize>(
             return Err(RunError::Unstable {
                 step,
                 time,
-                body: sc.bodies[detail.body].name.clone(),
+                body: match sc.bodies.get(detail.body) {
+                    Some(b) => b.name.clone(),
+                    // (An FE element: `body` is usize::MAX minus the FE body's index.)
+                    None => sim
+                        .fe
+                        .get(usize::MAX - detail.body)
+                        .map_or_else(|| "?".to_string(), |b| format!("{} (element)", b.name)),
+                },
                 detail,
                 good_step: good.step,
                 last_good,

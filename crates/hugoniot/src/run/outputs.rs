@@ -300,6 +300,17 @@ impl<'a, const D: usize> Outputs<'a, D> {
             .map(|(k, &t)| (t, snapshot_name(k)))
             .collect();
         output::write_pvd(&dir.join("snapshots.pvd"), &series)?;
+        for b in &sim.fe {
+            let name = |k: usize| format!("snapshots/fe_{}_{k:06}.vtu", b.name);
+            crate::fe::output::write_snapshot(&dir.join(name(index)), b, sim.time)?;
+            let series: Vec<(f64, String)> = ctr
+                .snapshot_times
+                .iter()
+                .enumerate()
+                .map(|(k, &t)| (t, name(k)))
+                .collect();
+            output::write_pvd(&dir.join(format!("fe_{}.pvd", b.name)), &series)?;
+        }
         if sc.profiles.is_empty() {
             return Ok(());
         }

@@ -125,6 +125,36 @@ pub fn to_toml(s: &Scenario) -> String {
         if let Some(o) = &b.lattice_origin {
             line(w, "lattice_origin", &vector(o));
         }
+        if let Discretization::FeHex(f) = &b.discretization {
+            line(w, "discretization", &string("fe_hex"));
+            line(
+                w,
+                "elements",
+                &format!("{{ layers = {}, size = {} }}", f.layers, num(f.size)),
+            );
+            let model = match f.hourglass.model {
+                crate::fe::HourglassModel::Stiffness => "stiffness",
+                crate::fe::HourglassModel::Viscous => "viscous",
+            };
+            line(
+                w,
+                "hourglass",
+                &format!(
+                    "{{ model = {}, coefficient = {} }}",
+                    string(model),
+                    num(f.hourglass.coefficient)
+                ),
+            );
+        }
+    }
+
+    for c in &s.contacts {
+        w.push_str("\n[[contacts]]\n");
+        let name = |i: usize| string(&s.bodies[i].name);
+        line(w, "between", &format!("[{}, {}]", name(c.sph), name(c.fe)));
+        line(w, "model", &string("penalty"));
+        line(w, "stiffness", &num(c.stiffness));
+        line(w, "gap", &num(c.gap));
     }
 
     for wall in &s.walls {

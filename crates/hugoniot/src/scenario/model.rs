@@ -17,6 +17,8 @@ pub struct Scenario {
     pub materials: Vec<Material>,
     pub bodies: Vec<Body>,
     pub walls: Vec<Wall>,
+    /// `[[contacts]]`: penalty contact between an SPH and an FE body.
+    pub contacts: Vec<BodyContact>,
     pub symmetry_planes: Vec<SymmetryPlane>,
     pub probes: Vec<Probe>,
     pub profiles: Vec<Profile>,
@@ -153,6 +155,39 @@ pub struct Body {
     pub internal_energy: f64,
     /// Lattice origin; default the shape's bounding-box minimum corner.
     pub lattice_origin: Option<Vec<f64>>,
+    /// Particles (`"sph"`, the default) or 8-node hexahedra (`"fe_hex"`, 3D).
+    pub discretization: Discretization,
+}
+
+/// How a body is discretised (`bodies.discretization`).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Discretization {
+    Sph,
+    /// A structured hexahedral mesh of the shape (docs/theory.md section 15).
+    FeHex(FeHex),
+}
+
+/// `discretization = "fe_hex"`: `elements = { layers, size }` and `hourglass`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FeHex {
+    /// Elements through a shell's wall (default 1).
+    pub layers: usize,
+    /// Target element edge, m.
+    pub size: f64,
+    pub hourglass: crate::fe::Hourglass,
+}
+
+/// `[[contacts]]`: penalty contact between an SPH body and an FE body
+/// (docs/theory.md section 15.4).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodyContact {
+    /// The SPH body and the FE body (indices into `Scenario::bodies`).
+    pub sph: usize,
+    pub fe: usize,
+    /// The penalty factor (default 0.1).
+    pub stiffness: f64,
+    /// The contact distance, m (default half the SPH body's spacing).
+    pub gap: f64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

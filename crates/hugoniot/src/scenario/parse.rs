@@ -645,6 +645,7 @@ const TOP_KEYS: &[&str] = &[
     "materials",
     "bodies",
     "walls",
+    "contacts",
     "symmetry_planes",
     "probes",
     "profiles",
@@ -690,7 +691,13 @@ const BODY_KEYS: &[&str] = &[
     "temperature",
     "internal_energy",
     "lattice_origin",
+    "discretization",
+    "elements",
+    "hourglass",
 ];
+const ELEMENTS_KEYS: &[&str] = &["layers", "size"];
+const HOURGLASS_KEYS: &[&str] = &["model", "coefficient"];
+const BODY_CONTACT_KEYS: &[&str] = &["between", "model", "stiffness", "gap", "friction"];
 const ROTATE_KEYS: &[&str] = &["axis", "degrees"];
 const BOX_KEYS: &[&str] = &["min", "max"];
 const SPHERE_KEYS: &[&str] = &["center", "radius"];
@@ -742,6 +749,9 @@ pub fn known_keys() -> Vec<(String, &'static str)> {
     }
     add("bodies", BODY_KEYS);
     add("bodies.rotate", ROTATE_KEYS);
+    add("bodies.elements", ELEMENTS_KEYS);
+    add("bodies.hourglass", HOURGLASS_KEYS);
+    add("contacts", BODY_CONTACT_KEYS);
     add("bodies.shape", SHAPES);
     add("bodies.shape.box", BOX_KEYS);
     add("bodies.shape.sphere", SPHERE_KEYS);
@@ -835,6 +845,10 @@ fn read_scenario(ctx: &mut Ctx, root: &Tab, file: Option<&Path>) -> R<Scenario> 
         }
         walls.push(wall);
     }
+    let mut contacts = Vec::new();
+    for c in &root.tables(ctx, "contacts")? {
+        contacts.push(read_body_contact(ctx, c, &bodies)?);
+    }
     let mut symmetry_planes = Vec::new();
     for p in &root.tables(ctx, "symmetry_planes")? {
         p.allow(ctx, SYMMETRY_PLANE_KEYS)?;
@@ -878,6 +892,7 @@ fn read_scenario(ctx: &mut Ctx, root: &Tab, file: Option<&Path>) -> R<Scenario> 
         materials,
         bodies,
         walls,
+        contacts,
         symmetry_planes,
         probes,
         profiles,
@@ -1324,7 +1339,11 @@ fn read_body(
             ))
         }
     };
-    let spacing = t.positive_req(ctx, "spacing", "m, the initial particle spacing")?;
+    let discretization = read_discretization(ctx, t, dim, &shape, &used[material])?;
+    let spacing = match &discretization {
+        Discretization::Sph => t.positive_req(ctx, "spacing", "m, the initial particle spacing")?,
+        Discretization::FeHex(f) => t.positive(ctx, "spacing", "m")?.unwrap_or(f.size),
+    };
     let per_dim = "one per dimension";
     let velocity = t
         .vec(ctx, "velocity", dim, per_dim)?
@@ -1374,6 +1393,171 @@ fn read_body(
         temperature,
         internal_energy,
         lattice_origin,
+        discretization,
+    })
+}
+
+/// `discretization` (`"sph"` or `"fe_hex"`) with, for `"fe_hex"`, `elements = { layers,
+/// size }` and `hourglass = { model, coefficient }`: 3D, a `box` or `shell` shape, a
+/// material with strength.
+fn read_discretization(
+    ctx: &mut Ctx,
+    t: &Tab,
+    dim: usize,
+    shape: &Shape,
+    material: &Material,
+) -> R<Discretization> {
+    let kind = t
+        .choice(ctx, "discretization", &["sph", "fe_hex"])?
+        .unwrap_or("sph");
+    if kind == "sph" {
+        for k in ["elements", "hourglass"] {
+            if t.get(k).is_some() {
+                return Err(t
+                    .bad(ctx, k, format!("`{k}` is for finite-element bodies"))
+                    .with_help("set discretization = \"fe_hex\" or remove it".into()));
+            }
+        }
+        return Ok(Discretization::Sph);
+    }
+    if dim != 3 {
+        return Err(t.bad(
+            ctx,
+            "discretization",
+            "finite-element bodies are three-dimensional",
+        ));
+    }
+    if !matches!(shape, Shape::Box { .. } | Shape::Shell { .. }) {
+        return Err(t
+            .bad(ctx, "shape", "an fe_hex body meshes a `box` or a `shell`")
+            .with_help("use shape = { box = ... } or { shell = ... }".into()));
+    }
+    if material.strength == crate::material::Strength::None {
+        return Err(t
+            .bad(
+                ctx,
+                "material",
+                format!(
+                    "material `{}` has no strength: a finite-element body needs a solid \
+                     (a strength model)",
+                    material.name
+                ),
+            )
+            .with_help(
+                "give the material a `strength` table, or discretise the body as sph".into(),
+            ));
+    }
+    let Some(el) = t.sub(ctx, "elements")? else {
+        return Err(t.missing(ctx, "elements", "elements = { layers = 1, size = 4e-3 }"));
+    };
+    el.allow(ctx, ELEMENTS_KEYS)?;
+    let layers = el.int(ctx, "layers")?.unwrap_or(1);
+    el.check(
+        ctx,
+        "layers",
+        (1..=1000).contains(&layers),
+        format!("must be 1 to 1000, got {layers}"),
+    )?;
+    let size = el.positive_req(ctx, "size", "m, the target element edge")?;
+    let mut hourglass = crate::fe::Hourglass::default();
+    if let Some(h) = t.sub(ctx, "hourglass")? {
+        h.allow(ctx, HOURGLASS_KEYS)?;
+        if let Some(m) = h.choice(ctx, "model", &["stiffness", "viscous"])? {
+            hourglass.model = if m == "viscous" {
+                crate::fe::HourglassModel::Viscous
+            } else {
+                crate::fe::HourglassModel::Stiffness
+            };
+        }
+        if let Some(c) = h.num(ctx, "coefficient")? {
+            h.check(
+                ctx,
+                "coefficient",
+                (0.0..=1.0).contains(&c),
+                format!("must be in [0, 1], got {c:?}"),
+            )?;
+            hourglass.coefficient = c;
+        }
+    }
+    Ok(Discretization::FeHex(FeHex {
+        layers: layers as usize,
+        size,
+        hourglass,
+    }))
+}
+
+/// `[[contacts]]`: `between = [SPH body, FE body]` (either order), `model = "penalty"`,
+/// `stiffness` (default 0.1), `gap` (m, default half the SPH body's spacing), `friction`
+/// (0 only).
+fn read_body_contact(ctx: &mut Ctx, t: &Tab, bodies: &[Body]) -> R<BodyContact> {
+    t.allow(ctx, BODY_CONTACT_KEYS)?;
+    let Some(v) = t.get("between") else {
+        return Err(t.missing(ctx, "between", "between = [\"water\", \"capsule\"]"));
+    };
+    let names = array_of(ctx, &t.key("between"), v)?;
+    if names.len() != 2 {
+        return Err(t.bad(
+            ctx,
+            "between",
+            format!("two body names, got {}", names.len()),
+        ));
+    }
+    let mut idx = [0usize; 2];
+    for (k, n) in names.iter().enumerate() {
+        let name = str_of(ctx, &t.key("between"), n)?;
+        idx[k] = match bodies.iter().position(|b| b.name == name) {
+            Some(i) => i,
+            None => {
+                let all: Vec<&str> = bodies.iter().map(|b| b.name.as_str()).collect();
+                let hint = suggest(name, &all).unwrap_or_default();
+                return Err(t
+                    .bad(ctx, "between", format!("unknown body \"{name}\""))
+                    .with_help(format!("{hint} (the bodies: {})", all.join(", "))));
+            }
+        };
+    }
+    let fe = |i: usize| matches!(bodies[i].discretization, Discretization::FeHex(_));
+    let (sph, fe_body) = match (fe(idx[0]), fe(idx[1])) {
+        (false, true) => (idx[0], idx[1]),
+        (true, false) => (idx[1], idx[0]),
+        (false, false) => {
+            return Err(t
+                .bad(
+                    ctx,
+                    "between",
+                    "two SPH bodies: particles of different bodies already interact",
+                )
+                .with_help(
+                    "a contact couples an SPH body with a finite-element (fe_hex) body".into(),
+                ))
+        }
+        (true, true) => {
+            return Err(t.bad(
+                ctx,
+                "between",
+                "contact between two finite-element bodies is not available yet",
+            ))
+        }
+    };
+    t.choice(ctx, "model", &["penalty"])?;
+    let stiffness = t
+        .positive(ctx, "stiffness", "dimensionless")?
+        .unwrap_or(0.1);
+    let gap = t
+        .positive(ctx, "gap", "m")?
+        .unwrap_or(0.5 * bodies[sph].spacing);
+    let friction = t.num(ctx, "friction")?.unwrap_or(0.0);
+    t.check(
+        ctx,
+        "friction",
+        friction == 0.0,
+        "friction between particles and elements is not available yet: set 0",
+    )?;
+    Ok(BodyContact {
+        sph,
+        fe: fe_body,
+        stiffness,
+        gap,
     })
 }
 

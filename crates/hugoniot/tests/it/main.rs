@@ -7,7 +7,9 @@ mod common;
 
 mod allocation;
 mod docs_keys;
+mod fe_contact;
 mod fe_element;
+mod fe_scenario;
 mod fused_passes;
 mod impedance_mismatch;
 mod mixed_precision;

@@ -1,0 +1,183 @@
+//! SPH-FE penalty contact (docs/theory.md section 15.4): a water slab hitting an ABS plate
+//! gives the impedance-match pressure at the interface; the contact forces on particles
+//! and nodes cancel (momentum conserved to round-off); no particle passes the plate.
+
+use super::common::load;
+use hugoniot::contact::sph_fe::SphFeContact;
+use hugoniot::fe::{BulkViscosity, FeBody, HexMesh, Hourglass};
+use hugoniot::material::library::lookup;
+use hugoniot::simulation::Simulation;
+
+const DP: f64 = 0.5e-3;
+const WIDTH: f64 = 4e-3;
+
+/// A water slab, `WIDTH` square and `length` long, its lowest particles one gap (half a
+/// spacing) above z = 0, moving down at `speed`; with `sides`, symmetry planes on its four
+/// sides (a one-dimensional impact).
+fn water(length: f64, speed: f64, sides: bool) -> Simulation<3> {
+    let planes = if sides {
+        format!(
+            r#"
+[[symmetry_planes]]
+point = [0.0, 0.0, 0.0]
+normal = [1.0, 0.0, 0.0]
+[[symmetry_planes]]
+point = [{w}, 0.0, 0.0]
+normal = [-1.0, 0.0, 0.0]
+[[symmetry_planes]]
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 1.0, 0.0]
+[[symmetry_planes]]
+point = [0.0, {w}, 0.0]
+normal = [0.0, -1.0, 0.0]
+"#,
+            w = WIDTH
+        )
+    } else {
+        String::new()
+    };
+    let text = format!(
+        r#"
+dimension = 3
+[time]
+end = 1.0e-5
+cfl = 0.3
+output_every = 1.0e-5
+[sph]
+viscosity = {{ alpha = 1.0, beta = 1.0, eta = 0.1 }}
+[[bodies]]
+name = "water"
+material = "water"
+shape = {{ box = {{ min = [0.0, 0.0, 0.0], max = [{w}, {w}, {l}] }} }}
+spacing = {dp}
+lattice_origin = [0.0, 0.0, 0.0]
+velocity = [0.0, 0.0, {v}]
+{planes}
+"#,
+        w = WIDTH,
+        l = length,
+        dp = DP,
+        v = -speed
+    );
+    Simulation::<3>::new(&load(&text)).expect("the water")
+}
+
+/// An ABS plate under the water, `thickness` thick, elements of one particle spacing.
+fn plate(thickness: f64, layers: usize) -> FeBody {
+    let n = (WIDTH / DP).round() as usize;
+    let mesh = HexMesh::block([0.0, 0.0, -thickness], [WIDTH, WIDTH, 0.0], [n, n, layers]);
+    let abs = lookup("abs").unwrap();
+    FeBody::new(
+        "plate",
+        abs,
+        mesh,
+        293.0,
+        Hourglass::default(),
+        BulkViscosity::default(),
+    )
+    .unwrap()
+}
+
+fn advance_to(sim: &mut Simulation<3>, t: f64) {
+    while sim.time < t * (1.0 - 1e-12) {
+        let dt = sim.dt_stable.min(t - sim.time);
+        sim.advance(dt)
+            .unwrap_or_else(|e| panic!("unstable: {e:?}"));
+    }
+}
+
+#[test]
+fn water_slab_on_a_backed_plate_gives_the_impedance_match_pressure() {
+    let speed = 10.0;
+    let mut sim = water(10e-3, speed, true);
+    let thickness = 8e-3;
+    let mut b = plate(thickness, 16);
+    // Rollers on the plate's sides, its back held: a one-dimensional strain state.
+    for n in 0..b.len() {
+        let x = b.x[n];
+        let edge = |v: f64| v.abs() < 1e-9 || (v - WIDTH).abs() < 1e-9;
+        b.fixed[n] = [edge(x[0]), edge(x[1]), (x[2] + thickness).abs() < 1e-9];
+    }
+    let abs = b.material.clone();
+    sim.add_fe_body(b);
+    sim.fe_contacts.push(SphFeContact::new(0, 0, 0.1, 0.5 * DP));
+    // The acoustic impedances: ABS in uniaxial strain, c_L = sqrt((K + 4/3 G) / rho);
+    // water with its weak-shock speed c0 + (gamma + 1)/4 du (Tait, gamma 7.15).
+    let rho_a = abs.density;
+    let k = abs.eos.reference_sound_speed(rho_a).powi(2) * rho_a;
+    let g = abs.strength.shear_modulus();
+    let z_a = rho_a * ((k + 4.0 / 3.0 * g) / rho_a).sqrt();
+    let mut u = 0.0;
+    for _ in 0..50 {
+        let z_w = 1000.0 * (1500.0 + (7.15 + 1.0) / 4.0 * (speed - u));
+        u = speed * z_w / (z_w + z_a);
+    }
+    let p_match = z_a * u;
+    // Before the wave reflected at the plate's back (2 x 8 mm at 2176 m/s = 7.4 us) comes
+    // back: the stress of the elements 1 to 3 mm under the interface at 3.5 us.
+    advance_to(&mut sim, 3.5e-6);
+    let fe = &sim.fe[0];
+    let mut sum = 0.0;
+    let mut count = 0;
+    for (k, el) in fe.elements.iter().enumerate() {
+        let c = fe.mesh.elements[k];
+        let z = c.iter().map(|&n| fe.x[n as usize][2]).sum::<f64>() / 8.0;
+        if (-3e-3..-1e-3).contains(&z) {
+            sum += el.p + el.q - el.strength.stress_dev[2];
+            count += 1;
+        }
+    }
+    let p = sum / count as f64;
+    eprintln!(
+        "interface stress {:.4} MPa against the impedance match {:.4} MPa ({:+.2}%)",
+        p / 1e6,
+        p_match / 1e6,
+        100.0 * (p / p_match - 1.0)
+    );
+    assert!(
+        (p / p_match - 1.0).abs() < 0.02,
+        "{p} Pa against {p_match} Pa"
+    );
+    // No particle below the plate's surface.
+    let parts = &sim.sph.particles;
+    let below = (0..parts.len()).filter(|&i| parts.x[i][2] < 0.0).count();
+    assert_eq!(below, 0, "{below} particles went through the plate");
+}
+
+#[test]
+fn contact_conserves_momentum_to_round_off() {
+    let mut sim = water(3e-3, 30.0, false);
+    let b = plate(2e-3, 4);
+    sim.add_fe_body(b);
+    sim.fe_contacts.push(SphFeContact::new(0, 0, 0.1, 0.5 * DP));
+    let momentum = |sim: &Simulation<3>| -> [f64; 3] {
+        let p = &sim.sph.particles;
+        let fe = &sim.fe[0];
+        std::array::from_fn(|a| {
+            (0..p.len()).map(|i| p.mass[i] * p.v[i][a]).sum::<f64>()
+                + (0..fe.len()).map(|n| fe.mass[n] * fe.v[n][a]).sum::<f64>()
+        })
+    };
+    let p0 = momentum(&sim);
+    let scale = p0[2].abs();
+    advance_to(&mut sim, 2e-6);
+    assert!(
+        sim.fe_contacts[0].active > 0,
+        "no particle touched the plate"
+    );
+    let fz = sim.fe_contacts[0].force_on_fe[2];
+    assert!(fz < 0.0, "the water pushes the plate down: {fz} N");
+    let p1 = momentum(&sim);
+    for a in 0..3 {
+        assert!(
+            (p1[a] - p0[a]).abs() < 1e-10 * scale,
+            "momentum {a}: {} -> {} (N s)",
+            p0[a],
+            p1[a]
+        );
+    }
+    // The plate took momentum from the water.
+    let fe = &sim.fe[0];
+    let plate_pz: f64 = (0..fe.len()).map(|n| fe.mass[n] * fe.v[n][2]).sum();
+    assert!(plate_pz < -1e-3 * scale, "{plate_pz}");
+}
