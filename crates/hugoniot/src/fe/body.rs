@@ -413,7 +413,9 @@ fn update_element(
     let gm = hex::geometry(&xm);
     let l = hex::velocity_gradient(ve, &gm.b);
     let g = hex::geometry(xe);
-    if !(g.volume > 0.0) || !(g.min_jacobian_ratio > 0.0) {
+    // (Written so that a NaN volume or ratio fails too.)
+    let valid = g.volume > 0.0 && g.min_jacobian_ratio > 0.0;
+    if !valid {
         return Err(ElementFailure {
             element: k,
             quantity: "min det J / mean",

@@ -168,7 +168,7 @@ pub fn geometry(x: &Nodes) -> Geometry {
     }
 }
 
-/// The velocity gradient L[a][b] = d v_a / d x_b = sum_I v_aI b_bI.
+/// The velocity gradient `l[a][b]` = d v_a / d x_b = sum_I v_aI b_bI.
 #[inline]
 pub fn velocity_gradient(v: &Nodes, b: &Nodes) -> [[f64; 3]; 3] {
     let mut l = [[0.0; 3]; 3];

@@ -63,7 +63,8 @@ impl HexMesh {
                 return Err(MeshError::MissingNode { element: e, node });
             }
             let g = hex::geometry(&self.element_nodes(e));
-            if !(g.min_jacobian_ratio > 0.0) || !(g.volume > 0.0) {
+            let valid = g.min_jacobian_ratio > 0.0 && g.volume > 0.0;
+            if !valid {
                 return Err(MeshError::Inverted {
                     element: e,
                     ratio: g.min_jacobian_ratio,

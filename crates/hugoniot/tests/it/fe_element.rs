@@ -22,9 +22,7 @@ fn body(mesh: HexMesh, hourglass: Hourglass) -> FeBody {
 /// that motion) and updates the elements.
 fn prescribe(b: &mut FeBody, next: &[[f64; 3]], dt: f64) {
     for (n, p) in next.iter().enumerate() {
-        for a in 0..3 {
-            b.v[n][a] = (p[a] - b.x[n][a]) / dt;
-        }
+        b.v[n] = std::array::from_fn(|a| (p[a] - b.x[n][a]) / dt);
         b.x[n] = *p;
     }
     b.update(dt).unwrap();
@@ -82,7 +80,7 @@ fn patch_test_on_a_distorted_mesh() {
             b.force[centre]
         );
     }
-    assert_eq!(b.hourglass_energy.abs() < 1e-20, true);
+    assert!(b.hourglass_energy.abs() < 1e-20);
 }
 
 #[test]
