@@ -104,6 +104,19 @@ impl<const D: usize> Simulation<D> {
         c.val(&mut self.dt_stable);
         self.sph.transfer(c);
         self.contact.transfer(c);
+        // The FE bodies and their contacts, only where the scenario has them (so that an
+        // SPH-only checkpoint is what it always was).
+        if !self.fe.is_empty() {
+            for b in &mut self.fe {
+                b.transfer(c);
+            }
+            c.nested(&mut self.fe_div);
+            for k in &mut self.fe_contacts {
+                c.val(&mut k.force_on_fe);
+                c.usize(&mut k.active);
+                c.val(&mut k.spring_energy);
+            }
+        }
     }
 
     pub fn is_empty(&self) -> bool {

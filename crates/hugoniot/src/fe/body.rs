@@ -105,7 +105,66 @@ pub struct Element {
     pub force: Nodes,
 }
 
+/// The values of an element's state (`Element::to_values`).
+const ELEMENT_VALUES: usize = 8 + 9 + 2 + 12 + 1 + 24;
+
 impl Element {
+    /// The evolving state as numbers, in a fixed order (checkpoints).
+    fn to_values(&self) -> Vec<f64> {
+        let st = &self.strength;
+        let mut v = vec![
+            self.mass,
+            self.volume,
+            self.rho,
+            self.e,
+            self.p,
+            self.q,
+            self.c,
+            self.length,
+        ];
+        v.extend_from_slice(&st.stress_dev);
+        v.extend([st.plastic_strain, st.plastic_strain_rate, st.temperature]);
+        v.extend([self.damage, self.failed_at]);
+        v.extend(self.hourglass.iter().flatten());
+        v.push(self.hourglass_work);
+        v.extend(self.force.iter().flatten());
+        debug_assert_eq!(v.len(), ELEMENT_VALUES);
+        v
+    }
+
+    /// The inverse of `to_values`.
+    fn set_values(&mut self, v: &[f64]) {
+        let mut it = v.iter().copied();
+        let mut next = || it.next().unwrap_or(0.0);
+        self.mass = next();
+        self.volume = next();
+        self.rho = next();
+        self.e = next();
+        self.p = next();
+        self.q = next();
+        self.c = next();
+        self.length = next();
+        for k in 0..6 {
+            self.strength.stress_dev[k] = next();
+        }
+        self.strength.plastic_strain = next();
+        self.strength.plastic_strain_rate = next();
+        self.strength.temperature = next();
+        self.damage = next();
+        self.failed_at = next();
+        for row in self.hourglass.iter_mut() {
+            for x in row.iter_mut() {
+                *x = next();
+            }
+        }
+        self.hourglass_work = next();
+        for row in self.force.iter_mut() {
+            for x in row.iter_mut() {
+                *x = next();
+            }
+        }
+    }
+
     /// Whether the element is still in the mesh.
     #[inline]
     pub fn alive(&self) -> bool {
@@ -387,6 +446,28 @@ impl FeBody {
     /// eroded element held stays in the balance), J.
     pub fn internal_energy(&self) -> f64 {
         self.elements.iter().map(|e| e.mass * e.e).sum()
+    }
+
+    /// Write or read the evolving state (checkpoints): nodes, elements, the hourglass work
+    /// and the clock, always in the same order. The mesh, masses and constraints come from
+    /// the scenario.
+    pub fn transfer(&mut self, c: &mut impl crate::checkpoint::Codec) {
+        c.vec(&mut self.x);
+        c.vec(&mut self.v);
+        c.vec(&mut self.force);
+        let mut flat: Vec<f64> = self.elements.iter().flat_map(|e| e.to_values()).collect();
+        c.vec(&mut flat);
+        if c.reading() {
+            for (e, chunk) in self
+                .elements
+                .iter_mut()
+                .zip(flat.chunks_exact(ELEMENT_VALUES))
+            {
+                e.set_values(chunk);
+            }
+        }
+        c.val(&mut self.hourglass_energy);
+        c.val(&mut self.time);
     }
 
     /// Number of eroded elements.

@@ -48,8 +48,9 @@ pub(super) fn prepare_folder(dir: &Path, sc: &Scenario, opts: &RunOptions) -> Re
     Ok(())
 }
 
-/// The columns of `history.csv`.
-fn history_header(dimension: usize) -> Vec<String> {
+/// The columns of `history.csv` (with `fe`, the finite-element bodies' own columns after
+/// the momentum, which then includes their nodes').
+fn history_header(dimension: usize, fe: bool) -> Vec<String> {
     let mut header: Vec<String> = [
         "time",
         "dt",
@@ -68,6 +69,17 @@ fn history_header(dimension: usize) -> Vec<String> {
     for k in ["x", "y", "z"].iter().take(dimension) {
         header.push(format!("momentum_{k}"));
     }
+    if fe {
+        for c in [
+            "fe_kinetic_energy",
+            "fe_internal_energy",
+            "hourglass_energy",
+            "fe_max_von_mises",
+            "fe_failed_elements",
+        ] {
+            header.push(c.to_string());
+        }
+    }
     header
 }
 
@@ -78,6 +90,12 @@ fn remove_snapshots_from(dir: &Path, keep: usize) -> std::io::Result<()> {
         let path = entry?.path();
         let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
         if let Some(stem) = name.strip_suffix(".vtu") {
+            // (A finite-element body's `fe_BODY_NNNNNN.vtu` too.)
+            let stem = if stem.starts_with("fe_") {
+                stem.rsplit('_').next().unwrap_or("")
+            } else {
+                stem
+            };
             if stem.len() == 6 && stem.bytes().all(|b| b.is_ascii_digit()) {
                 let k: usize = stem.parse().unwrap_or(0);
                 if k >= keep {
@@ -195,7 +213,11 @@ impl<'a, const D: usize> Outputs<'a, D> {
         mut walls: WallRecorder,
         resumed: Option<(f64, &Counters)>,
     ) -> Result<Self, RunError> {
-        let history_header = history_header(D);
+        let fe = sc
+            .bodies
+            .iter()
+            .any(|b| matches!(b.discretization, crate::scenario::Discretization::FeHex(_)));
+        let history_header = history_header(D, fe);
         let (history, probe_csv) = if let Some((t, ctr)) = resumed {
             walls.truncate_after(t)?;
             let mut history = CsvWriter::append(&dir.join("history.csv"), &history_header)?;
@@ -265,7 +287,34 @@ impl<'a, const D: usize> Outputs<'a, D> {
             pmax,
             pmin,
         ];
-        row.extend_from_slice(&diagnostics::momentum(&sim.sph.particles));
+        let mut momentum = diagnostics::momentum(&sim.sph.particles);
+        if !sim.fe.is_empty() {
+            for b in &sim.fe {
+                for (v, m) in b.v.iter().zip(&b.mass) {
+                    for (k, p) in momentum.iter_mut().enumerate() {
+                        *p += m * v[k];
+                    }
+                }
+            }
+        }
+        row.extend_from_slice(&momentum);
+        if !sim.fe.is_empty() {
+            let fe = &sim.fe;
+            row.push(fe.iter().map(|b| b.kinetic_energy()).sum());
+            row.push(fe.iter().map(|b| b.internal_energy()).sum());
+            row.push(fe.iter().map(|b| b.hourglass_energy).sum());
+            row.push(
+                fe.iter()
+                    .flat_map(|b| {
+                        b.elements
+                            .iter()
+                            .filter(|e| e.alive())
+                            .map(|e| e.von_mises())
+                    })
+                    .fold(0.0, f64::max),
+            );
+            row.push(fe.iter().map(|b| b.failed() as f64).sum());
+        }
         self.history.row(&row)?;
         if let Some(csv) = &mut self.probe_csv {
             let grid = if self.probes.iter().any(|p| p.follow == Follow::Point) {

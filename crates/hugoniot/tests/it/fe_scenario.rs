@@ -4,7 +4,7 @@
 use hugoniot::scenario::{self, ScenarioError};
 
 /// Water falling onto an ABS plate (3D), small enough to run in a second.
-const DROP: &str = r#"title = "water on an ABS plate"
+pub(crate) const DROP: &str = r#"title = "water on an ABS plate"
 dimension = 3
 
 [time]

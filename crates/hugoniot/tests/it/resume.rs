@@ -419,3 +419,9 @@ fn an_unstable_run_stops_with_a_diagnosis_and_the_last_good_state() {
         );
     }
 }
+
+#[test]
+fn resumed_water_on_a_finite_element_plate_is_bitwise_identical() {
+    // The FE body's nodes, elements (stress, hourglass forces) and contact in the checkpoint.
+    stop_and_resume_matches(crate::fe_scenario::DROP, 10);
+}
