@@ -105,12 +105,12 @@ pub struct Element {
     pub force: Nodes,
 }
 
-/// The values of an element's state (`Element::to_values`).
+/// The values of an element's state (`Element::values`).
 const ELEMENT_VALUES: usize = 8 + 9 + 2 + 12 + 1 + 24;
 
 impl Element {
     /// The evolving state as numbers, in a fixed order (checkpoints).
-    fn to_values(&self) -> Vec<f64> {
+    fn values(&self) -> Vec<f64> {
         let st = &self.strength;
         let mut v = vec![
             self.mass,
@@ -132,7 +132,7 @@ impl Element {
         v
     }
 
-    /// The inverse of `to_values`.
+    /// The inverse of `values`.
     fn set_values(&mut self, v: &[f64]) {
         let mut it = v.iter().copied();
         let mut next = || it.next().unwrap_or(0.0);
@@ -455,7 +455,7 @@ impl FeBody {
         c.vec(&mut self.x);
         c.vec(&mut self.v);
         c.vec(&mut self.force);
-        let mut flat: Vec<f64> = self.elements.iter().flat_map(|e| e.to_values()).collect();
+        let mut flat: Vec<f64> = self.elements.iter().flat_map(|e| e.values()).collect();
         c.vec(&mut flat);
         if c.reading() {
             for (e, chunk) in self
