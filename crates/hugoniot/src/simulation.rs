@@ -5,7 +5,9 @@
 //! step whose data flow `system` describes. It names no model: the constitutive updates
 //! (EOS, strength, failure) are the SPH system's, and are at the end of this file.
 
-use crate::contact::{sph_fe::SphFeContact, walls::ContactParams, Contact};
+use crate::contact::{
+    fe_walls::FeWallContact, sph_fe::SphFeContact, walls::ContactParams, Contact,
+};
 use crate::fe::{ElementFailure, FeBody};
 use crate::scenario::{Loaded, ScenarioError};
 use crate::strength::{self, StrengthContext, StrengthState};
@@ -34,6 +36,8 @@ pub struct Simulation<const D: usize> {
     pub fe: Vec<FeBody>,
     /// The penalty contacts between SPH and FE bodies.
     pub fe_contacts: Vec<SphFeContact>,
+    /// The rigid walls' contact with each FE body's nodes.
+    pub fe_walls: Vec<FeWallContact>,
     /// Each FE body's element dilatation rates tr(D) of the last update, 1/s (the step's
     /// bulk-viscosity share).
     fe_div: Vec<Vec<f64>>,
@@ -71,6 +75,7 @@ impl<const D: usize> Simulation<D> {
             contact,
             fe: Vec::new(),
             fe_contacts: Vec::new(),
+            fe_walls: Vec::new(),
             fe_div: Vec::new(),
             fe_failure: None,
             time: 0.0,
@@ -111,6 +116,10 @@ impl<const D: usize> Simulation<D> {
                 b.transfer(c);
             }
             c.nested(&mut self.fe_div);
+            for w in &mut self.fe_walls {
+                c.vec(&mut w.force);
+                c.vec(&mut w.force_prev);
+            }
             for k in &mut self.fe_contacts {
                 c.val(&mut k.force_on_fe);
                 c.usize(&mut k.active);
@@ -233,6 +242,16 @@ impl<const D: usize> Simulation<D> {
                 &mut sph.rates.acc,
             );
         }
+        if self.step_dt > 0.0 && !self.contact.walls.is_empty() {
+            for (b, w) in self.fe.iter_mut().zip(&mut self.fe_walls) {
+                w.apply(
+                    &self.contact.walls,
+                    &mut self.contact.samples,
+                    &sph.symmetry,
+                    b,
+                );
+            }
+        }
         sph.finish_evaluation(n);
         self.stage_times.pass2 += clock.lap();
     }
@@ -276,6 +295,28 @@ impl<const D: usize> Simulation<D> {
             let rotate = b.rotate.as_ref().map(|r| (r.axis.as_slice(), r.degrees));
             crate::geometry::transform_points(&mut mesh.nodes, rotate, &b.translate, 3);
             mesh.orient();
+            // The whole body's centroid (the spin is about it), before the symmetry cut.
+            let centre = crate::geometry::centroid(&mesh.nodes);
+            // Symmetry planes: the elements on the far side are the mirrored half; the
+            // nodes on a plane keep zero velocity normal to it (axis-aligned planes).
+            let mut on_plane: Vec<([f64; 3], [f64; 3], usize)> = Vec::new();
+            for (k, sp) in sc.symmetry_planes.iter().enumerate() {
+                let len = sp.normal.iter().map(|x| x * x).sum::<f64>().sqrt();
+                let nrm: [f64; 3] = std::array::from_fn(|a| sp.normal[a] / len);
+                let Some(axis) = (0..3).find(|&a| nrm[a].abs() == 1.0) else {
+                    return Err(loaded.spans.error(
+                        &format!("symmetry_planes[{k}].normal"),
+                        format!(
+                            "finite-element body `{}` needs axis-aligned symmetry planes",
+                            b.name
+                        ),
+                        None,
+                    ));
+                };
+                let point = [sp.point[0], sp.point[1], sp.point[2]];
+                mesh.cut(point, nrm);
+                on_plane.push((point, nrm, axis));
+            }
             let mat = sc.materials[b.material].clone();
             let mut body = FeBody::new(
                 &b.name,
@@ -292,11 +333,25 @@ impl<const D: usize> Simulation<D> {
                     None,
                 )
             })?;
-            let centre = crate::geometry::centroid(&body.x);
+            let tol = 1e-9 * f.size;
+            for n in 0..body.len() {
+                for (point, nrm, axis) in &on_plane {
+                    let d: f64 = (0..3).map(|a| (body.x[n][a] - point[a]) * nrm[a]).sum();
+                    if d.abs() < tol {
+                        body.fixed[n][*axis] = true;
+                    }
+                }
+            }
             for n in 0..body.len() {
                 let w =
                     crate::geometry::rigid_velocity(&body.x[n], &centre, &b.angular_velocity, 3);
-                body.v[n] = std::array::from_fn(|a| b.velocity[a] + w[a]);
+                body.v[n] = std::array::from_fn(|a| {
+                    if body.fixed[n][a] {
+                        0.0
+                    } else {
+                        b.velocity[a] + w[a]
+                    }
+                });
             }
             for el in &mut body.elements {
                 el.e = b.internal_energy;
@@ -318,6 +373,7 @@ impl<const D: usize> Simulation<D> {
     pub fn add_fe_body(&mut self, body: FeBody) -> usize {
         assert!(D == 3, "finite-element bodies are three-dimensional");
         self.fe_div.push(vec![0.0; body.elements.len()]);
+        self.fe_walls.push(FeWallContact::new(&body, self.cfl));
         self.fe.push(body);
         self.dt_stable = self.stable_dt();
         self.fe.len() - 1
@@ -354,7 +410,9 @@ impl<const D: usize> Simulation<D> {
         self.step_dt = 0.0;
         clock.lap(); // evaluate timed its own stages
         self.sph.kick(dt);
-        for b in &mut self.fe {
+        for (b, w) in self.fe.iter_mut().zip(&mut self.fe_walls) {
+            // (The walls' work on the nodes with their half-step velocities, before the kick.)
+            self.contact.work -= w.end_step(dt, &b.v);
             b.kick(dt);
         }
         self.contact

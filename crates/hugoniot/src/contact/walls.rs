@@ -207,7 +207,7 @@ impl<const D: usize> Wall<D> {
     }
 
     /// In-plane coordinates of a point.
-    fn in_plane(&self, x: &Vector<D>) -> (f64, f64) {
+    pub(crate) fn in_plane(&self, x: &Vector<D>) -> (f64, f64) {
         let d: Vector<D> = std::array::from_fn(|k| x[k] - self.point[k]);
         let u = self.tangents.first().map_or(0.0, |t| dot(&d, t));
         let w = self.tangents.get(1).map_or(0.0, |t| dot(&d, t));

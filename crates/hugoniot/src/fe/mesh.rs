@@ -215,6 +215,38 @@ impl HexMesh {
         }
     }
 
+    /// Keeps the elements whose centroid lies on the side of the plane (`point`, `normal`)
+    /// that the normal points to, and the nodes they use (renumbered in their order). A
+    /// symmetry plane's cut: where the mesh has element faces on the plane, the cut is exact.
+    pub fn cut(&mut self, point: [f64; 3], normal: [f64; 3]) {
+        let side = |p: [f64; 3]| hex::dot(hex::sub(p, point), normal);
+        let keep: Vec<[u32; 8]> = self
+            .elements
+            .iter()
+            .copied()
+            .filter(|c| {
+                let centre: [f64; 3] = std::array::from_fn(|a| {
+                    c.iter().map(|&n| self.nodes[n as usize][a]).sum::<f64>() / 8.0
+                });
+                side(centre) > 0.0
+            })
+            .collect();
+        let mut map = vec![u32::MAX; self.nodes.len()];
+        let mut nodes = Vec::new();
+        let mut elements = Vec::with_capacity(keep.len());
+        for c in keep {
+            elements.push(c.map(|n| {
+                if map[n as usize] == u32::MAX {
+                    map[n as usize] = nodes.len() as u32;
+                    nodes.push(self.nodes[n as usize]);
+                }
+                map[n as usize]
+            }));
+        }
+        self.nodes = nodes;
+        self.elements = elements;
+    }
+
     /// Reorders every element of negative volume (a mirror image of the node order) into
     /// the positive order.
     pub fn orient(&mut self) {

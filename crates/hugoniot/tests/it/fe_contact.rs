@@ -181,3 +181,118 @@ fn contact_conserves_momentum_to_round_off() {
     let plate_pz: f64 = (0..fe.len()).map(|n| fe.mass[n] * fe.v[n][2]).sum();
     assert!(plate_pz < -1e-3 * scale, "{plate_pz}");
 }
+
+#[test]
+fn an_fe_block_bounces_off_a_rigid_wall_with_the_walls_impulse() {
+    // A 4 mm ABS block at 20 m/s onto a penalty wall at z = 0 (the water far away).
+    let text = r#"
+dimension = 3
+[time]
+end = 1.0e-5
+[[bodies]]
+name = "water"
+material = "water"
+shape = { box = { min = [0.02, 0.02, 0.02], max = [0.022, 0.022, 0.022] } }
+spacing = 1.0e-3
+[[bodies]]
+name = "block"
+material = "abs"
+shape = { box = { min = [0.0, 0.0, 0.5e-3], max = [4.0e-3, 4.0e-3, 4.5e-3] } }
+discretization = "fe_hex"
+elements = { size = 1.0e-3 }
+velocity = [0.0, 0.0, -20.0]
+[[walls]]
+name = "floor"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+"#;
+    let mut sim = Simulation::<3>::new(&load(text)).expect("the scenario");
+    let pz = |sim: &Simulation<3>| -> f64 {
+        let b = &sim.fe[0];
+        (0..b.len()).map(|n| b.mass[n] * b.v[n][2]).sum()
+    };
+    let p0 = pz(&sim);
+    let e0 = sim.energies().total();
+    let ke0 = sim.energies().kinetic;
+    advance_to(&mut sim, 1.0e-5);
+    let p1 = pz(&sim);
+    assert!(
+        p1 > 0.5 * p0.abs(),
+        "the block did not bounce: {p0} -> {p1} N s"
+    );
+    let impulse = sim.contact.impulse[0][2];
+    assert!(
+        (impulse - (p1 - p0)).abs() < 1e-9 * p0.abs(),
+        "wall impulse {impulse} N s against the block's change of momentum {} N s",
+        p1 - p0
+    );
+    let drift = (sim.energies().total() - e0) / ke0;
+    assert!(
+        drift.abs() < 0.01,
+        "energy balance off by {:.3}% of the initial kinetic energy",
+        100.0 * drift
+    );
+    eprintln!(
+        "block on a wall: momentum {p0:.4e} -> {p1:.4e} N s, impulse {impulse:.4e} N s, energy drift {:+.4}%",
+        100.0 * drift
+    );
+}
+
+#[test]
+fn a_half_model_of_an_fe_block_gives_the_full_models_answer() {
+    // The block of the wall test centred on y = 0, whole and cut by a symmetry plane
+    // y = 0, on a wall tilted about x (so that the motion is not along one axis).
+    let full = r#"
+dimension = 3
+[time]
+end = 1.0e-5
+[[bodies]]
+name = "water"
+material = "water"
+shape = { box = { min = [0.02, 0.02, 0.02], max = [0.022, 0.022, 0.022] } }
+spacing = 1.0e-3
+[[bodies]]
+name = "block"
+material = "abs"
+shape = { box = { min = [0.0, -2.0e-3, 1.0e-3], max = [4.0e-3, 2.0e-3, 5.0e-3] } }
+discretization = "fe_hex"
+elements = { size = 1.0e-3 }
+velocity = [5.0, 0.0, -20.0]
+[[walls]]
+name = "floor"
+point = [0.0, 0.0, 0.0]
+normal = [-0.3, 0.0, 1.0]
+"#;
+    let half =
+        format!("{full}\n[[symmetry_planes]]\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 1.0, 0.0]\n");
+    let run = |text: &str| {
+        let mut sim = Simulation::<3>::new(&load(text)).expect("the scenario");
+        advance_to(&mut sim, 1.0e-5);
+        let b = &sim.fe[0];
+        let p: [f64; 3] =
+            std::array::from_fn(|a| (0..b.len()).map(|n| b.mass[n] * b.v[n][a]).sum());
+        (p, sim.fe[0].elements.len(), sim.contact.impulse[0].clone())
+    };
+    let (pf, nf, jf) = run(full);
+    let (ph, nh, jh) = run(&half);
+    assert_eq!(nf, 2 * nh, "the half model has half the elements");
+    for a in [0, 2] {
+        assert!(
+            (2.0 * ph[a] - pf[a]).abs() < 1e-6 * pf[2].abs(),
+            "momentum {a}: half x 2 = {} against the full model's {}",
+            2.0 * ph[a],
+            pf[a]
+        );
+        assert!(
+            (2.0 * jh[a] - jf[a]).abs() < 1e-6 * jf[2].abs(),
+            "impulse {a}"
+        );
+    }
+    // (The half model's y momentum is its lateral (Poisson) spreading, which the full
+    // model's two halves cancel.)
+    assert!(
+        pf[1].abs() < 1e-9 * pf[2].abs(),
+        "the full model drifts across the plane: {}",
+        pf[1]
+    );
+}
