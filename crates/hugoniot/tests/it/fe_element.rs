@@ -305,3 +305,87 @@ fn spherical_shell_breathes_at_its_membrane_frequency() {
     );
     assert!((f / f0 - 1.0).abs() < 0.02, "{f} Hz against {f0} Hz");
 }
+
+#[test]
+fn elements_past_the_tensile_strength_erode() {
+    // An ABS bar (2 x 2 x 8 mm) held laterally (uniaxial strain: in uniaxial stress the
+    // 50 MPa yield caps the largest principal stress at the 50 MPa tensile strength),
+    // stretched by a linear velocity field, +-25 m/s at its free ends: the tension passes
+    // the tensile strength within about 1 us, before the ends' release reaches the middle.
+    let mesh = HexMesh::block([0.0; 3], [2e-3, 2e-3, 8e-3], [4, 4, 16]);
+    let material = lookup("abs").unwrap(); // max_principal_stress, 50 MPa
+    let mut b = FeBody::new(
+        "bar",
+        material,
+        mesh,
+        293.0,
+        Hourglass::default(),
+        BulkViscosity::default(),
+    )
+    .unwrap();
+    for n in 0..b.len() {
+        b.v[n][2] = 25.0 * (b.x[n][2] - 4e-3) / 4e-3;
+        b.fixed[n] = [true, true, false];
+    }
+    let mass0: f64 = b.mass.iter().sum();
+    let momentum = |b: &FeBody| -> f64 { (0..b.len()).map(|n| b.mass[n] * b.v[n][2]).sum() };
+    let p0 = momentum(&b);
+    let faces0: std::collections::HashSet<(u32, u8)> =
+        b.mesh.exterior_faces(&[]).into_iter().collect();
+    let mut div = vec![0.0; b.elements.len()];
+    let mut t = 0.0;
+    while t < 3e-6 {
+        let (dt, _) = b.stable_dt(0.5, &div);
+        b.kick(dt);
+        b.drift(dt);
+        div = b.update(dt).unwrap();
+        b.kick(dt);
+        t += dt;
+    }
+    let failed = b.failed();
+    assert!(failed > 0, "no element failed");
+    for el in b.elements.iter().filter(|e| !e.alive()) {
+        assert!(
+            el.failed_at > 0.0 && el.failed_at <= t + 1e-15,
+            "{}",
+            el.failed_at
+        );
+        assert_eq!(
+            el.force, [[0.0; 3]; 8],
+            "an eroded element still pushes its nodes"
+        );
+        assert_eq!(el.strength.stress_dev, [0.0; 6]);
+    }
+    // The nodes keep their mass; momentum is conserved; the eroded elements' neighbours
+    // have exterior faces now.
+    assert_eq!(b.mass.iter().sum::<f64>(), mass0);
+    assert!((momentum(&b) - p0).abs() < 1e-12 * b.mass.iter().sum::<f64>() * 25.0);
+    let alive: Vec<bool> = b.elements.iter().map(|e| e.alive()).collect();
+    // Faces of surviving elements that were inside the bar are on its surface now.
+    let exposed = b
+        .mesh
+        .exterior_faces(&alive)
+        .into_iter()
+        .filter(|f| !faces0.contains(f))
+        .count();
+    let layers: std::collections::BTreeSet<usize> = (0..b.elements.len())
+        .filter(|&k| !alive[k])
+        .map(|k| k / 16)
+        .collect();
+    eprintln!("{failed} eroded in layers {layers:?}; {exposed} faces exposed");
+    // The tension is uniform across the bar: whole layers erode, contiguous ones, and the
+    // 4 x 4 faces on each side of the gap are the new surface.
+    assert_eq!(failed, 16 * layers.len(), "partial layers eroded");
+    let (lo, hi) = (*layers.first().unwrap(), *layers.last().unwrap());
+    assert_eq!(
+        hi - lo + 1,
+        layers.len(),
+        "the eroded layers are not contiguous"
+    );
+    assert_eq!(exposed, 32, "the faces around the gap");
+    eprintln!(
+        "{failed} of {} elements eroded by {:.2} us",
+        b.elements.len(),
+        t * 1e6
+    );
+}
