@@ -76,6 +76,25 @@ pub(super) fn finish<const D: usize>(
             sim.sph.sound_speed_floor_hits as f64,
         );
     }
+    // The finite-element bodies: the eroded elements, the first failure's time and place
+    // (the element's centre at the end), the hourglass work.
+    for b in &sim.fe {
+        let key = |k: &str| format!("fe.{}.{k}", b.name);
+        metrics.insert(key("failed_elements"), b.failed() as f64);
+        metrics.insert(key("hourglass_energy"), b.hourglass_energy);
+        let first = (0..b.elements.len())
+            .filter(|&k| !b.elements[k].alive())
+            .min_by(|&i, &j| b.elements[i].failed_at.total_cmp(&b.elements[j].failed_at));
+        if let Some(k) = first {
+            metrics.insert(key("first_failure_time"), b.elements[k].failed_at);
+            metrics.insert(key("first_failure_element"), k as f64);
+            let c = &b.mesh.elements[k];
+            for (a, axis) in ["x", "y", "z"].iter().enumerate() {
+                let centre = c.iter().map(|&n| b.x[n as usize][a]).sum::<f64>() / 8.0;
+                metrics.insert(key(&format!("first_failure_{axis}")), centre);
+            }
+        }
+    }
     let summary = RunSummary {
         output_directory: dir.to_path_buf(),
         particles: n,

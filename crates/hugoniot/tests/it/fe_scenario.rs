@@ -101,7 +101,21 @@ fn fe_run_writes_hexahedral_snapshots() {
         output: Some(dir.path().to_path_buf()),
         ..Default::default()
     };
-    hugoniot::run::run(&loaded, &opts, &mut |_| {}).unwrap_or_else(|e| panic!("run failed: {e}"));
+    let summary = hugoniot::run::run(&loaded, &opts, &mut |_| {})
+        .unwrap_or_else(|e| panic!("run failed: {e}"));
+    // The summary's FE figures: nothing failed at 20 m/s; the hourglass work is reported.
+    assert_eq!(summary.metrics.get("fe.plate.failed_elements"), Some(&0.0));
+    assert!(summary.metrics.contains_key("fe.plate.hourglass_energy"));
+    assert!(!summary.metrics.contains_key("fe.plate.first_failure_time"));
+    let history = std::fs::read_to_string(dir.path().join("history.csv")).unwrap();
+    assert!(
+        history
+            .lines()
+            .next()
+            .unwrap()
+            .ends_with("hourglass_energy,fe_max_von_mises,fe_failed_elements"),
+        "{history}"
+    );
     let last = dir.path().join("snapshots/fe_plate_000002.vtu");
     assert!(last.exists(), "no {}", last.display());
     assert!(dir.path().join("fe_plate.pvd").exists());
