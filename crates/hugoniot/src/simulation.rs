@@ -425,10 +425,7 @@ impl<const D: usize> Simulation<D> {
         self.steps += 1;
         self.sph.check_state()?;
         if let Some((k, e)) = self.fe_failure.take() {
-            let c = &self.fe[k].mesh.elements[e.element];
-            let centre: Vec<f64> = (0..3)
-                .map(|a| c.iter().map(|&n| self.fe[k].x[n as usize][a]).sum::<f64>() / 8.0)
-                .collect();
+            let centre = self.fe[k].element_centre(e.element).to_vec();
             return Err(Instability {
                 particle: e.element,
                 body: usize::MAX - k,

@@ -30,9 +30,7 @@ impl FeWallContact {
         let mut t = f64::INFINITY;
         for el in &body.elements {
             l_min = l_min.min(el.length);
-            let g = body.material.strength.shear_modulus();
-            let c = (el.c * el.c + 4.0 * g / (3.0 * el.rho)).sqrt();
-            t = t.min(cfl * el.length / c.max(1e-300));
+            t = t.min(cfl * el.length / body.wave_speed(el).max(1e-300));
         }
         FeWallContact {
             gap: 0.5 * l_min,

@@ -312,13 +312,8 @@ impl FeBody {
         self.x.is_empty()
     }
 
-    /// The elements holding node `n`, as (element, local node).
-    pub fn elements_of(&self, n: usize) -> &[(u32, u8)] {
-        &self.adjacency[self.start[n] as usize..self.start[n + 1] as usize]
-    }
-
     /// The signal speed of an element: the dilatational wave, sqrt(c^2 + 4 G / (3 rho)).
-    fn wave_speed(&self, el: &Element) -> f64 {
+    pub fn wave_speed(&self, el: &Element) -> f64 {
         let g = if self.material.failure.carries_shear(el.damage) {
             self.material.strength.shear_modulus_at(
                 self.material.density,
@@ -468,6 +463,12 @@ impl FeBody {
         }
         c.val(&mut self.hourglass_energy);
         c.val(&mut self.time);
+    }
+
+    /// The centre of element `k` (the mean of its nodes), m.
+    pub fn element_centre(&self, k: usize) -> [f64; 3] {
+        let c = &self.mesh.elements[k];
+        std::array::from_fn(|a| c.iter().map(|&n| self.x[n as usize][a]).sum::<f64>() / 8.0)
     }
 
     /// Number of eroded elements.

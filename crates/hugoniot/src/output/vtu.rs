@@ -104,6 +104,38 @@ fn write_le<W: Write, const N: usize>(
     w.write_all(&buf)
 }
 
+/// The XML a snapshot starts with: the file and grid tags and the time, up to the
+/// `<Piece>` tag (both writers, the same bytes).
+fn write_preamble(xml: &mut String, time: f64, points: usize, cells: usize) {
+    let _ = writeln!(xml, "<?xml version=\"1.0\"?>");
+    let _ = writeln!(
+        xml,
+        "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">"
+    );
+    let _ = writeln!(xml, "  <UnstructuredGrid>");
+    let _ = writeln!(xml, "    <FieldData>");
+    let _ = writeln!(
+        xml,
+        "      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">{time:?}</DataArray>"
+    );
+    let _ = writeln!(xml, "    </FieldData>");
+    let _ = writeln!(
+        xml,
+        "    <Piece NumberOfPoints=\"{points}\" NumberOfCells=\"{cells}\">"
+    );
+}
+
+/// One field's `<DataArray>` tag at `offset` in the appended block.
+fn write_field_tag(xml: &mut String, f: &VtuField, offset: u64) {
+    let _ = writeln!(
+        xml,
+        "        <DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"appended\" offset=\"{offset}\"/>",
+        f.data.type_name(),
+        xml_escape(f.name),
+        f.components
+    );
+}
+
 /// Write a particle snapshot to `path` atomically (see the module documentation for the
 /// format). `time` (s) goes into `FieldData/TimeValue`. Every field must hold
 /// `points.len() * components` values, and `components >= 1`; otherwise nothing is
@@ -146,31 +178,10 @@ pub fn write_vtu(
     let types_offset = next(n64);
 
     let mut xml = String::new();
-    let _ = writeln!(xml, "<?xml version=\"1.0\"?>");
-    let _ = writeln!(
-        xml,
-        "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">"
-    );
-    let _ = writeln!(xml, "  <UnstructuredGrid>");
-    let _ = writeln!(xml, "    <FieldData>");
-    let _ = writeln!(
-        xml,
-        "      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">{time:?}</DataArray>"
-    );
-    let _ = writeln!(xml, "    </FieldData>");
-    let _ = writeln!(
-        xml,
-        "    <Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{n}\">"
-    );
+    write_preamble(&mut xml, time, n, n);
     let _ = writeln!(xml, "      <PointData>");
     for (f, o) in fields.iter().zip(&field_offsets) {
-        let _ = writeln!(
-            xml,
-            "        <DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"appended\" offset=\"{o}\"/>",
-            f.data.type_name(),
-            xml_escape(f.name),
-            f.components
-        );
+        write_field_tag(&mut xml, f, *o);
     }
     let _ = writeln!(xml, "      </PointData>");
     let _ = writeln!(xml, "      <Points>");
@@ -277,35 +288,14 @@ pub fn write_hex_vtu(
     let offs_offset = next(8 * m64);
     let types_offset = next(m64);
     let mut xml = String::new();
-    let _ = writeln!(xml, "<?xml version=\"1.0\"?>");
-    let _ = writeln!(
-        xml,
-        "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">"
-    );
-    let _ = writeln!(xml, "  <UnstructuredGrid>");
-    let _ = writeln!(xml, "    <FieldData>");
-    let _ = writeln!(
-        xml,
-        "      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">{time:?}</DataArray>"
-    );
-    let _ = writeln!(xml, "    </FieldData>");
-    let _ = writeln!(
-        xml,
-        "    <Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{m}\">"
-    );
+    write_preamble(&mut xml, time, n, m);
     for (tag, fields, offs) in [
         ("PointData", point_fields, &pf),
         ("CellData", cell_fields, &cf),
     ] {
         let _ = writeln!(xml, "      <{tag}>");
         for (f, o) in fields.iter().zip(offs.iter()) {
-            let _ = writeln!(
-                xml,
-                "        <DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"appended\" offset=\"{o}\"/>",
-                f.data.type_name(),
-                xml_escape(f.name),
-                f.components
-            );
+            write_field_tag(&mut xml, f, *o);
         }
         let _ = writeln!(xml, "      </{tag}>");
     }

@@ -88,10 +88,9 @@ pub(super) fn finish<const D: usize>(
         if let Some(k) = first {
             metrics.insert(key("first_failure_time"), b.elements[k].failed_at);
             metrics.insert(key("first_failure_element"), k as f64);
-            let c = &b.mesh.elements[k];
+            let centre = b.element_centre(k);
             for (a, axis) in ["x", "y", "z"].iter().enumerate() {
-                let centre = c.iter().map(|&n| b.x[n as usize][a]).sum::<f64>() / 8.0;
-                metrics.insert(key(&format!("first_failure_{axis}")), centre);
+                metrics.insert(key(&format!("first_failure_{axis}")), centre[a]);
             }
         }
     }
