@@ -379,14 +379,18 @@ pub fn header() -> String {
 
 /// The short stage names of the table (its header, the stages' speed-ups), in the order
 /// of `StageTimes::NAMES`.
-const SHORT: [&str; 6] = ["nbr", "p1", "cons", "p2", "int", "out"];
+const SHORT: [&str; hugoniot::timing::STAGES] =
+    ["nbr", "p1", "cons", "p2", "int", "out", "fe", "fec"];
 
 /// Each stage's speed-up of `m` over `base` (the same case on one thread): the base's
 /// seconds in the stage over m's, in the order of `StageTimes::NAMES`; None where either
 /// run timed nothing in it. Where every stage gains about alike, a low efficiency is each
 /// thread doing the same work slower (on a shared host: the other tenants, the shared
 /// cache and memory), not a stage that runs on one thread or waits.
-pub fn stage_speed_ups(m: &Measurement, base: &Measurement) -> [Option<f64>; 6] {
+pub fn stage_speed_ups(
+    m: &Measurement,
+    base: &Measurement,
+) -> [Option<f64>; hugoniot::timing::STAGES] {
     let (a, b) = (base.stage_seconds.seconds(), m.stage_seconds.seconds());
     std::array::from_fn(|k| (a[k] > 0.0 && b[k] > 0.0).then(|| a[k] / b[k]))
 }

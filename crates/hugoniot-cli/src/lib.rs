@@ -690,6 +690,17 @@ fn print_summary(s: &RunSummary) {
     println!("  threads             {}", s.threads);
     println!("  wall time           {:.2} s", s.wall_seconds);
     println!("  particle-steps/s    {:.3e}", s.particle_steps_per_second);
+    if s.elements > 0 {
+        let t = s.stage_seconds.total().max(1e-300);
+        println!("  elements            {}", s.elements);
+        println!("  element-steps/s     {:.3e}", s.element_steps_per_second);
+        println!(
+            "  step shares         {:.1}% element update, {:.1}% SPH-FE contact and walls on nodes, {:.1}% particles and output",
+            100.0 * s.stage_seconds.fe_elements / t,
+            100.0 * s.stage_seconds.fe_contact / t,
+            100.0 * (t - s.stage_seconds.fe_elements - s.stage_seconds.fe_contact) / t
+        );
+    }
     println!("  mean neighbours     {:.1}", s.mean_neighbours);
     println!(
         "  neighbour searches  {} of every list; {} lists searched again one by one \

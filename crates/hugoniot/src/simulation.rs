@@ -49,6 +49,8 @@ pub struct Simulation<const D: usize> {
     /// The step the last `stable_dt` allowed, s.
     pub dt_stable: f64,
     pub cfl: f64,
+    /// The finite elements' factor on their critical step.
+    pub element_cfl: f64,
     pub dt_max: Option<f64>,
     /// The step `advance` is taking (0 outside it): the neighbour search uses a Verlet
     /// skin only when the particles' relative speeds let it last a few steps of this size.
@@ -82,6 +84,7 @@ impl<const D: usize> Simulation<D> {
             steps: 0,
             dt_stable: 0.0,
             cfl: sc.time.cfl,
+            element_cfl: sc.time.element_cfl,
             dt_max: sc.time.dt_max,
             step_dt: 0.0,
             stage_times: StageTimes::default(),
@@ -220,6 +223,7 @@ impl<const D: usize> Simulation<D> {
             &sph.rates.acc_wall_av,
             &mut sph.rates.acc,
         );
+        self.stage_times.pass2 += clock.lap();
         // The FE bodies' element update over the step (their nodes drifted with the
         // particles), then the contact between particles and faces.
         if self.step_dt > 0.0 {
@@ -230,6 +234,7 @@ impl<const D: usize> Simulation<D> {
                 }
             }
         }
+        self.stage_times.fe_elements += clock.lap();
         for c in &mut self.fe_contacts {
             let p = &sph.particles;
             c.apply(
@@ -252,6 +257,7 @@ impl<const D: usize> Simulation<D> {
                 );
             }
         }
+        self.stage_times.fe_contact += clock.lap();
         sph.finish_evaluation(n);
         self.stage_times.pass2 += clock.lap();
     }
@@ -373,7 +379,8 @@ impl<const D: usize> Simulation<D> {
     pub fn add_fe_body(&mut self, body: FeBody) -> usize {
         assert!(D == 3, "finite-element bodies are three-dimensional");
         self.fe_div.push(vec![0.0; body.elements.len()]);
-        self.fe_walls.push(FeWallContact::new(&body, self.cfl));
+        self.fe_walls
+            .push(FeWallContact::new(&body, self.element_cfl));
         self.fe.push(body);
         self.dt_stable = self.stable_dt();
         self.fe.len() - 1
@@ -383,7 +390,7 @@ impl<const D: usize> Simulation<D> {
     pub fn stable_dt(&self) -> f64 {
         let (mut dt, _) = self.limiting_particle();
         for (b, div) in self.fe.iter().zip(&self.fe_div) {
-            dt = dt.min(b.stable_dt(self.cfl, div).0);
+            dt = dt.min(b.stable_dt(self.element_cfl, div).0);
         }
         // Stiff penalty walls (stiffness > 1) cut the step of the particles in contact.
         let dt = self.contact.limit_dt(dt, &self.sph.particles, self.cfl);

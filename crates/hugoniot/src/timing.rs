@@ -3,6 +3,9 @@
 
 use std::time::Instant;
 
+/// The number of stages.
+pub const STAGES: usize = 8;
+
 /// Seconds spent in each stage of the step, accumulated since the `Simulation` was built
 /// (or since the field was last reset).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -19,22 +22,29 @@ pub struct StageTimes {
     pub integration: f64,
     /// Histories, probes, snapshots, profiles and wall records (`run::run` only).
     pub output: f64,
+    /// The finite-element bodies' element update (strain rate, constitutive update,
+    /// hourglass and bulk-viscosity forces, erosion) and the assembly of nodal forces.
+    pub fe_elements: f64,
+    /// The contact between SPH particles and element faces, and the walls on the nodes.
+    pub fe_contact: f64,
 }
 
 impl StageTimes {
     /// The stage names as written in summary.json and by `hugoniot bench`, in the order
     /// of `seconds`.
-    pub const NAMES: [&'static str; 6] = [
+    pub const NAMES: [&'static str; STAGES] = [
         "neighbour_search",
         "pass1_kinematics",
         "constitutive",
         "pass2_momentum_energy",
         "integration",
         "output",
+        "fe_elements",
+        "fe_contact",
     ];
 
     /// The seconds per stage, in the order of `NAMES`.
-    pub fn seconds(&self) -> [f64; 6] {
+    pub fn seconds(&self) -> [f64; STAGES] {
         [
             self.neighbours,
             self.pass1,
@@ -42,6 +52,8 @@ impl StageTimes {
             self.pass2,
             self.integration,
             self.output,
+            self.fe_elements,
+            self.fe_contact,
         ]
     }
 
@@ -51,7 +63,7 @@ impl StageTimes {
     }
 
     /// Each stage's share of `total` (zeros when nothing was timed).
-    pub fn shares(&self) -> [f64; 6] {
+    pub fn shares(&self) -> [f64; STAGES] {
         let t = self.total();
         self.seconds().map(|s| if t > 0.0 { s / t } else { 0.0 })
     }
@@ -66,7 +78,7 @@ impl StageTimes {
         Self::json_map(&self.shares())
     }
 
-    fn json_map(values: &[f64; 6]) -> serde_json::Value {
+    fn json_map(values: &[f64; STAGES]) -> serde_json::Value {
         serde_json::Value::Object(
             Self::NAMES
                 .iter()
@@ -108,10 +120,12 @@ mod tests {
             pass2: 4.0,
             integration: 5.0,
             output: 5.0,
+            fe_elements: 0.5,
+            fe_contact: 0.5,
         };
-        assert_eq!(t.total(), 20.0);
+        assert_eq!(t.total(), 21.0);
         assert!((t.shares().iter().sum::<f64>() - 1.0).abs() < 1e-15);
         assert_eq!(t.to_json()["pass2_momentum_energy"], 4.0);
-        assert_eq!(StageTimes::default().shares(), [0.0; 6]);
+        assert_eq!(StageTimes::default().shares(), [0.0; STAGES]);
     }
 }

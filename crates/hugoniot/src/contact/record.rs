@@ -56,6 +56,8 @@ struct WallRecord {
     window_sum: Vec<f64>,
     window_time: f64,
     last: Option<(f64, Vec<f64>)>,
+    /// The largest pressure any gauge cell has read, Pa, when, s, and in which cell.
+    peak: (f64, f64, usize),
 }
 
 /// A wall's steady-state radial distribution: (radius m, mean pressure Pa) per gauge cell,
@@ -127,6 +129,7 @@ impl WallRecorder {
                 window_sum: vec![0.0; wall.gauge.len()],
                 window_time: 0.0,
                 last: None,
+                peak: (0.0, 0.0, 0),
             });
         }
         Ok(WallRecorder {
@@ -152,6 +155,9 @@ impl WallRecorder {
             c.val(&mut t);
             c.vec(&mut cells);
             rec.last = (has != 0).then_some((t, cells));
+            c.val(&mut rec.peak.0);
+            c.val(&mut rec.peak.1);
+            c.usize(&mut rec.peak.2);
         }
     }
 
@@ -196,6 +202,11 @@ impl WallRecorder {
             rec.centre_viscous.push(s.centre_viscous);
             rec.node.push(s.centre_node);
             rec.node_viscous.push(s.centre_node_viscous);
+            for (c, &p) in s.cells.iter().enumerate() {
+                if p > rec.peak.0 {
+                    rec.peak = (p, sim.time, c);
+                }
+            }
             if let (Some((a, b)), Some((t0, c0))) = (rec.window, rec.last.as_ref()) {
                 // The part of [t0, t] inside the window, with the trapezoid of the two ends.
                 let (lo, hi) = (t0.max(a), sim.time.min(b));
@@ -236,7 +247,9 @@ impl WallRecorder {
 
     /// Close the files and add the summary metrics:
     /// `wall.NAME.impulse_normal` (N s, modelled particles), `.peak_force_full` (N),
-    /// `.centre_peak` (Pa) and `.centre_peak_time` (s), `.centre_peak_1mhz` (the centre
+    /// `.peak_pressure` (Pa, the largest any gauge cell read at any step) with
+    /// `.peak_pressure_time` (s) and the cell's centre `.peak_pressure_u`, `_w` (m, along the
+    /// wall's tangents), `.centre_peak` (Pa) and `.centre_peak_time` (s), `.centre_peak_1mhz` (the centre
     /// pressure low-passed at 1 MHz), and, for a projectile of a linear Us-up material,
     /// `.p_h` (Wilbeck, Pa), `.shock_duration` (s the 1 MHz centre pressure stays above
     /// p_H / 2), `.steady_pressure` (Pa, mean over [T/3, 2T/3]) with `.steady_window_start`
@@ -260,6 +273,13 @@ impl WallRecorder {
             if let Some((p, t)) = wall_gauge::peak(&rec.t, &rec.centre) {
                 metrics.insert(key("centre_peak"), p);
                 metrics.insert(key("centre_peak_time"), t);
+            }
+            if rec.peak.0 > 0.0 {
+                let (u, v) = wall.gauge.cell_centre(rec.peak.2);
+                metrics.insert(key("peak_pressure"), rec.peak.0);
+                metrics.insert(key("peak_pressure_time"), rec.peak.1);
+                metrics.insert(key("peak_pressure_u"), u);
+                metrics.insert(key("peak_pressure_w"), v);
             }
             let (tf, yf) = wall_gauge::low_pass(&rec.t, &rec.centre, 1.0e6);
             if let Some((p, t)) = wall_gauge::peak(&tf, &yf) {

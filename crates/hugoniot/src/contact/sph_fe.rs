@@ -12,14 +12,19 @@
 //! faces takes the nearest. The faces are those of the elements still there: they are
 //! found again when an element erodes.
 //!
-//! The stiffness is k = s max(K A^2 / V, m / dt^2), s the scenario's `stiffness` (0.1 by
+//! The stiffness is k = s max(K A^2 / V, mu / dt^2), s the scenario's `stiffness` (0.1 by
 //! default, seed 002's penalty factor), K = rho c^2 the bulk modulus of the face's element,
 //! A the face's area, V the element's volume (LS-DYNA's segment stiffness for solids,
-//! SOFT = 0), and m / dt^2 with the particle's mass and the step (LS-DYNA's soft-constraint
-//! stiffness, SOFT = 1; Hallquist, LS-DYNA Theory Manual, "Contact-impact algorithm"):
+//! SOFT = 0), and mu / dt^2 with the step and the reduced mass mu = m_p m_f / (m_p + m_f)
+//! of the particle and the face at the projection point, m_f = 1 / sum_c w_c^2 / m_c over
+//! its nodes (LS-DYNA's soft-constraint stiffness, SOFT = 1, on the masses of the secondary
+//! node and the segment; Hallquist, LS-DYNA Theory Manual, "Contact-impact algorithm"):
 //! the larger of the two, so that neither a light particle against a stiff face nor a
-//! heavy one against a soft face penetrates far, while s <= 1 keeps the contact
-//! oscillator within the explicit step's stability (k dt^2 / m <= 1 < 4).
+//! heavy one against a soft face penetrates far. The reduced mass matters where a particle
+//! outweighs the face's nodes (water at the shell's spacing weighs several times a
+//! node of a 4 mm ABS wall): the particle's own mass there would make the spring too stiff
+//! for the nodes' step, and the shell's elements invert. With s <= 1 the pair's
+//! oscillator stays within the explicit step's stability (k dt^2 / mu <= 1 < 4).
 
 use crate::fe::hex::{self, cross, dot, sub, FACES};
 use crate::fe::FeBody;
@@ -177,9 +182,19 @@ impl SphFeContact {
             };
             let f = &faces[fi as usize];
             let m = mass[i];
+            let xp: [f64; 3] = std::array::from_fn(|a| xi[a] - d * f.normal[a]);
+            let w = bilinear_weights(&f.p, xp);
+            // The face's inertia at the point (a force F there moves it as a mass
+            // 1 / sum w_c^2 / m_c would), and the pair's reduced mass.
+            let m_face = 1.0
+                / w.iter()
+                    .zip(&f.nodes)
+                    .map(|(wc, &nd)| wc * wc / fe.mass[nd as usize].max(f64::MIN_POSITIVE))
+                    .sum::<f64>();
+            let mu = m * m_face / (m + m_face);
             let k = self.stiffness
                 * f.segment_stiffness.max(if dt.is_finite() && dt > 0.0 {
-                    m / (dt * dt)
+                    mu / (dt * dt)
                 } else {
                     0.0
                 });
@@ -190,8 +205,6 @@ impl SphFeContact {
             for a in 0..3 {
                 acc[i][a] += force * f.normal[a] / m;
             }
-            let xp: [f64; 3] = std::array::from_fn(|a| xi[a] - d * f.normal[a]);
-            let w = bilinear_weights(&f.p, xp);
             for (c, &node) in f.nodes.iter().enumerate() {
                 for a in 0..3 {
                     let fa = w[c] * force * f.normal[a];

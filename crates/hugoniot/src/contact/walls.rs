@@ -166,8 +166,9 @@ impl<const D: usize> Wall<D> {
             spec.gauge_cell.unwrap_or(default_cell)
         };
         let half_extent = spec
-            .extent
+            .gauge_extent
             .as_ref()
+            .or(spec.extent.as_ref())
             .map(|e| e.iter().map(|x| 0.5 * x).collect::<Vec<_>>());
         let mut counts = [1usize, 1usize];
         for (t, axis) in tangents.iter().enumerate() {
@@ -490,6 +491,7 @@ mod tests {
             stiffness: 0.1,
             friction: 0.0,
             gauge_cell: Some(1e-3),
+            gauge_extent: None,
         }
     }
 

@@ -196,6 +196,15 @@ impl std::fmt::Display for ElementFailure {
     }
 }
 
+/// The largest value of an element quantity over the run: the value, the time and the
+/// element.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Peak {
+    pub value: f64,
+    pub time: f64,
+    pub element: usize,
+}
+
 /// A finite-element body.
 #[derive(Debug, Clone)]
 pub struct FeBody {
@@ -217,6 +226,9 @@ pub struct FeBody {
     pub hourglass_energy: f64,
     /// Simulated time, s (the failure times).
     pub time: f64,
+    /// The largest von Mises stress any element has carried since the start, Pa, when and
+    /// in which element (the summary's `fe.BODY.max_von_mises*`).
+    pub peak_von_mises: Peak,
     /// For node n, its (element, local node) pairs: `adjacency[start[n]..start[n + 1]]`.
     adjacency: Vec<(u32, u8)>,
     start: Vec<u32>,
@@ -297,6 +309,7 @@ impl FeBody {
             bulk,
             hourglass_energy: 0.0,
             time: 0.0,
+            peak_von_mises: Peak::default(),
             mesh,
             adjacency,
             start: count,
@@ -408,6 +421,16 @@ impl FeBody {
             out.push(d?);
         }
         self.hourglass_energy += self.elements.iter().map(|e| e.hourglass_work).sum::<f64>();
+        for (k, el) in self.elements.iter().enumerate() {
+            let s = el.von_mises();
+            if el.alive() && s > self.peak_von_mises.value {
+                self.peak_von_mises = Peak {
+                    value: s,
+                    time,
+                    element: k,
+                };
+            }
+        }
         self.assemble();
         Ok(out)
     }
@@ -463,6 +486,9 @@ impl FeBody {
         }
         c.val(&mut self.hourglass_energy);
         c.val(&mut self.time);
+        c.val(&mut self.peak_von_mises.value);
+        c.val(&mut self.peak_von_mises.time);
+        c.usize(&mut self.peak_von_mises.element);
     }
 
     /// The centre of element `k` (the mean of its nodes), m.
@@ -618,12 +644,18 @@ fn update_element(
             }
         }
         let mut q = [[0.0; 3]; 4];
+        // The generalised forces' mean over the step, for the work done against them (the
+        // stiffness form's are stored springs: the old and new forces' mean is the work's
+        // trapezoid, as the deviatoric work takes the old and new S; the end force alone
+        // would add dt^2 kh rate^2 / 2 a step, a creep of the energy balance).
+        let mut q_mean = [[0.0; 3]; 4];
         match hg.model {
             HourglassModel::Viscous => {
                 let cv = hg.coefficient * rho * cs.max(1e-30) * g.volume.powf(2.0 / 3.0) / 4.0;
                 for a in 0..4 {
                     for i in 0..3 {
                         q[a][i] = cv * rate[a][i];
+                        q_mean[a][i] = q[a][i];
                     }
                 }
             }
@@ -637,8 +669,10 @@ fn update_element(
                 let kh = hg.coefficient * modulus * g.volume * bb / 3.0;
                 for a in 0..4 {
                     for i in 0..3 {
+                        let old = el.hourglass[a][i];
                         el.hourglass[a][i] += dt * kh * rate[a][i];
                         q[a][i] = el.hourglass[a][i];
+                        q_mean[a][i] = 0.5 * (old + q[a][i]);
                     }
                 }
             }
@@ -646,7 +680,7 @@ fn update_element(
         let mut work = 0.0;
         for a in 0..4 {
             for i in 0..3 {
-                work += q[a][i] * rate[a][i];
+                work += q_mean[a][i] * rate[a][i];
             }
         }
         el.hourglass_work = dt * work;

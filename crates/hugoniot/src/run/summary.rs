@@ -40,6 +40,10 @@ pub struct RunSummary {
     /// Wall-clock seconds per stage of the time loop (setup excluded; output measured
     /// here, the solver stages by `Simulation`).
     pub stage_seconds: crate::timing::StageTimes,
+    /// Hexahedra of the finite-element bodies (0 without any) and their element-steps per
+    /// second of the time loop.
+    pub elements: usize,
+    pub element_steps_per_second: f64,
 }
 
 /// The summary of a finished run of `wall` seconds (time loop only), with the metrics of
@@ -59,6 +63,12 @@ pub(super) fn finish<const D: usize>(
         0.0
     };
     let mean_nb = sim.sph.mean_neighbours();
+    let elements: usize = sim.fe.iter().map(|b| b.elements.len()).sum();
+    let ess = if wall > 0.0 {
+        elements as f64 * sim.steps as f64 / wall
+    } else {
+        0.0
+    };
     let mut metrics = BTreeMap::new();
     hel::plateau_metrics(&out.probe_header, &ctr.probe_series, &mut metrics);
     hel::hel_metrics(
@@ -82,6 +92,22 @@ pub(super) fn finish<const D: usize>(
         let key = |k: &str| format!("fe.{}.{k}", b.name);
         metrics.insert(key("failed_elements"), b.failed() as f64);
         metrics.insert(key("hourglass_energy"), b.hourglass_energy);
+        // Its share of the body's internal energy at the end (the hourglass work is
+        // counted apart from it).
+        let internal = b.internal_energy();
+        if internal > 0.0 {
+            metrics.insert(key("hourglass_share"), b.hourglass_energy / internal);
+        }
+        let peak = b.peak_von_mises;
+        if peak.value > 0.0 {
+            metrics.insert(key("max_von_mises"), peak.value);
+            metrics.insert(key("max_von_mises_time"), peak.time);
+            metrics.insert(key("max_von_mises_element"), peak.element as f64);
+            let centre = b.element_centre(peak.element);
+            for (a, axis) in ["x", "y", "z"].iter().enumerate() {
+                metrics.insert(key(&format!("max_von_mises_{axis}")), centre[a]);
+            }
+        }
         let first = (0..b.elements.len())
             .filter(|&k| !b.elements[k].alive())
             .min_by(|&i, &j| b.elements[i].failed_at.total_cmp(&b.elements[j].failed_at));
@@ -114,6 +140,8 @@ pub(super) fn finish<const D: usize>(
         metrics,
         wall_radial,
         stage_seconds: sim.stage_times,
+        elements,
+        element_steps_per_second: ess,
     };
     crate::output::write_json_atomic(&dir.join("summary.json"), &summary_json(sc, &summary))?;
     Ok(summary)
@@ -125,7 +153,7 @@ fn summary_json(sc: &crate::scenario::Scenario, s: &RunSummary) -> serde_json::V
         .iter()
         .map(|(k, v)| (k.clone(), serde_json::json!(v)))
         .collect();
-    serde_json::json!({
+    let mut out = serde_json::json!({
         "title": sc.title,
         "dimension": sc.dimension,
         "units": "SI (m, s, kg, Pa, J, K)",
@@ -157,5 +185,10 @@ fn summary_json(sc: &crate::scenario::Scenario, s: &RunSummary) -> serde_json::V
                 (k.clone(), serde_json::Value::Array(rows))
             })
             .collect::<serde_json::Map<String, serde_json::Value>>(),
-    })
+    });
+    if s.elements > 0 {
+        out["elements"] = serde_json::json!(s.elements);
+        out["element_steps_per_second"] = serde_json::json!(s.element_steps_per_second);
+    }
+    out
 }

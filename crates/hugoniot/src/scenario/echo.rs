@@ -21,6 +21,13 @@ pub fn to_toml(s: &Scenario) -> String {
     w.push_str("\n[time]\n");
     line(w, "end", &num(t.end));
     line(w, "cfl", &num(t.cfl));
+    // Only where it acts, so that a scenario of particles echoes as it always did.
+    if s.bodies
+        .iter()
+        .any(|b| !matches!(b.discretization, crate::scenario::Discretization::Sph))
+    {
+        line(w, "element_cfl", &num(t.element_cfl));
+    }
     if let Some(x) = t.dt_max {
         line(w, "dt_max", &num(x));
     }
@@ -182,6 +189,9 @@ pub fn to_toml(s: &Scenario) -> String {
         line(w, "friction", &num(wall.friction));
         if let Some(g) = wall.gauge_cell {
             line(w, "gauge_cell", &num(g));
+        }
+        if let Some(e) = &wall.gauge_extent {
+            line(w, "gauge_extent", &vector(e));
         }
     }
 

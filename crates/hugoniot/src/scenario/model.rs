@@ -31,6 +31,9 @@ pub struct TimeConfig {
     pub end: f64,
     /// Courant number, default 0.3.
     pub cfl: f64,
+    /// The finite elements' step factor on their critical step, default 0.9 (used only
+    /// with finite-element bodies).
+    pub element_cfl: f64,
     /// s, optional cap on the time step.
     pub dt_max: Option<f64>,
     /// s, snapshot cadence (default end/10).
@@ -209,6 +212,9 @@ pub struct Wall {
     pub stiffness: f64,
     pub friction: f64,
     pub gauge_cell: Option<f64>,
+    /// The gauged part of the wall, m (3D: two sides, 2D: one length; centred on the wall
+    /// point); default the wall's extent.
+    pub gauge_extent: Option<Vec<f64>>,
 }
 
 #[derive(Debug, Clone, PartialEq)]

@@ -654,7 +654,14 @@ const TOP_KEYS: &[&str] = &[
 
 // The accepted keys of each table, as `Tab::allow` checks them (the material models'
 // keys are in `EOS_MODELS`, `STRENGTH_MODELS` and `FAILURE_MODELS`).
-const TIME_KEYS: &[&str] = &["end", "cfl", "dt_max", "output_every", "history_every"];
+const TIME_KEYS: &[&str] = &[
+    "end",
+    "cfl",
+    "element_cfl",
+    "dt_max",
+    "output_every",
+    "history_every",
+];
 const SPH_KEYS: &[&str] = &[
     "kernel",
     "h_factor",
@@ -711,6 +718,7 @@ const WALL_KEYS: &[&str] = &[
     "contact",
     "friction",
     "gauge_cell",
+    "gauge_extent",
 ];
 const CONTACT_KEYS: &[&str] = &["model", "stiffness"];
 const SYMMETRY_PLANE_KEYS: &[&str] = &["point", "normal"];
@@ -901,6 +909,7 @@ fn read_scenario(ctx: &mut Ctx, root: &Tab, file: Option<&Path>) -> R<Scenario> 
 }
 
 /// `[time]`: `end` (s, required, > 0), `cfl` (Courant number in (0, 1], default 0.3),
+/// `element_cfl` (the finite elements' factor on their critical step, (0, 1], default 0.9),
 /// `dt_max` (s, optional cap), `output_every` (s, default end/10), `history_every` (s,
 /// default every step).
 fn read_time(ctx: &mut Ctx, t: &Tab) -> R<TimeConfig> {
@@ -913,12 +922,22 @@ fn read_time(ctx: &mut Ctx, t: &Tab) -> R<TimeConfig> {
         cfl > 0.0 && cfl <= 1.0,
         format!("the Courant number must be in (0, 1], got {cfl:?}"),
     )?;
+    // The elements' factor on their critical step (LS-DYNA's TSSFAC and OpenRadioss'
+    // DTFAC default to 0.9): the SPH Courant number is on h, a looser bound.
+    let element_cfl = t.num(ctx, "element_cfl")?.unwrap_or(0.9);
+    t.check(
+        ctx,
+        "element_cfl",
+        element_cfl > 0.0 && element_cfl <= 1.0,
+        format!("the elements' step factor must be in (0, 1], got {element_cfl:?}"),
+    )?;
     let dt_max = t.positive(ctx, "dt_max", "s")?;
     let output_every = t.positive(ctx, "output_every", "s")?.unwrap_or(end / 10.0);
     let history_every = t.positive(ctx, "history_every", "s")?;
     Ok(TimeConfig {
         end,
         cfl,
+        element_cfl,
         dt_max,
         output_every,
         history_every,
@@ -1722,7 +1741,8 @@ fn read_shape(ctx: &mut Ctx, path: &str, v: &Val, dim: usize) -> R<Shape> {
 
 /// `[[walls]]`: `name`, `point`, `normal` (m) required; `extent` (m; 2D one length, 3D
 /// two sides; optional), `contact` ({ model = "penalty" (default) | "repulsive" | "mirror",
-/// stiffness = 0.1 }), `friction` (Coulomb, default 0), `gauge_cell` (m, optional).
+/// stiffness = 0.1 }), `friction` (Coulomb, default 0), `gauge_cell` (m, optional),
+/// `gauge_extent` (m, optional: the gauged region, default the extent).
 fn read_wall(ctx: &mut Ctx, t: &Tab, dim: usize) -> R<Wall> {
     t.allow(ctx, WALL_KEYS)?;
     let name = t.string_req(ctx, "name", "a unique wall name")?.to_string();
@@ -1771,6 +1791,19 @@ fn read_wall(ctx: &mut Ctx, t: &Tab, dim: usize) -> R<Wall> {
         format!("the Coulomb coefficient must be >= 0, got {friction:?}"),
     )?;
     let gauge_cell = t.positive(ctx, "gauge_cell", "m")?;
+    let gauge_extent = match dim {
+        1 => None,
+        2 => t.vec(ctx, "gauge_extent", 1, "2D: the gauged length")?,
+        _ => t.vec(ctx, "gauge_extent", 2, "3D: the gauged region's two sides")?,
+    };
+    if let Some(e) = &gauge_extent {
+        t.check(
+            ctx,
+            "gauge_extent",
+            e.iter().all(|x| *x > 0.0),
+            format!("each side must be > 0 (m), got {}", fmt_vec(e)),
+        )?;
+    }
     Ok(Wall {
         name,
         point,
@@ -1780,6 +1813,7 @@ fn read_wall(ctx: &mut Ctx, t: &Tab, dim: usize) -> R<Wall> {
         stiffness,
         friction,
         gauge_cell,
+        gauge_extent,
     })
 }
 
