@@ -284,14 +284,17 @@ impl<const D: usize> Simulation<D> {
             let Discretization::FeHex(f) = &b.discretization else {
                 continue;
             };
-            let mut mesh = crate::fe::mesh::HexMesh::of_shape(&b.shape, f.layers, f.size)
-                .ok_or_else(|| {
-                    loaded.spans.error(
-                        &format!("bodies[{bi}].shape"),
-                        "an fe_hex body meshes a `box` or a `shell`",
-                        None,
-                    )
-                })?;
+            let mesh = match &f.mesh {
+                Some(file) => Some(file.mesh.clone()),
+                None => crate::fe::mesh::HexMesh::of_shape(&b.shape, f.layers, f.size),
+            };
+            let mut mesh = mesh.ok_or_else(|| {
+                loaded.spans.error(
+                    &format!("bodies[{bi}].shape"),
+                    "an fe_hex body meshes a `box`, a `shell` or a `cylinder`",
+                    None,
+                )
+            })?;
             let rotate = b.rotate.as_ref().map(|r| (r.axis.as_slice(), r.degrees));
             crate::geometry::transform_points(&mut mesh.nodes, rotate, &b.translate, 3);
             mesh.orient();
@@ -327,8 +330,9 @@ impl<const D: usize> Simulation<D> {
                 Default::default(),
             )
             .map_err(|e| {
+                let key = if f.mesh.is_some() { "mesh" } else { "shape" };
                 loaded.spans.error(
-                    &format!("bodies[{bi}].shape"),
+                    &format!("bodies[{bi}].{key}"),
                     format!("body `{}`: {e}", b.name),
                     None,
                 )

@@ -185,7 +185,8 @@ impl HexMesh {
 
     /// The structured mesh of a scenario shape: a `box` with elements of edge at most
     /// `size`, a `shell` with `layers` elements through its wall and faces of about
-    /// `size` along its mid-surface; None for other shapes.
+    /// `size` along its mid-surface, a `cylinder` as an O-grid of edge about `size`
+    /// (`fe::cylinder`); None for other shapes.
     pub fn of_shape(shape: &crate::geometry::Shape, layers: usize, size: f64) -> Option<HexMesh> {
         use crate::geometry::Shape;
         match shape {
@@ -211,6 +212,18 @@ impl HexMesh {
                     per_edge,
                 ))
             }
+            Shape::Cylinder {
+                base,
+                axis,
+                radius,
+                length,
+            } if base.len() == 3 && axis.len() == 3 => Some(HexMesh::cylinder(
+                [base[0], base[1], base[2]],
+                [axis[0], axis[1], axis[2]],
+                *radius,
+                *length,
+                size,
+            )),
             _ => None,
         }
     }

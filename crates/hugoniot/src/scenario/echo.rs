@@ -102,7 +102,16 @@ pub fn to_toml(s: &Scenario) -> String {
         line(w, "name", &string(&b.name));
         let mat = s.materials.get(b.material).map_or("", |m| m.name.as_str());
         line(w, "material", &string(mat));
-        line(w, "shape", &shape(&b.shape));
+        // A body meshed from a file has the file instead of a shape (its parsed shape is
+        // the mesh's bounding box).
+        let file = match &b.discretization {
+            Discretization::FeHex(f) => f.mesh.as_ref(),
+            Discretization::Sph => None,
+        };
+        match file {
+            Some(m) => line(w, "mesh", &string(&m.path.to_string_lossy())),
+            None => line(w, "shape", &shape(&b.shape)),
+        }
         line(w, "spacing", &num(b.spacing));
         line(w, "velocity", &vector(&b.velocity));
         if !b.angular_velocity.is_empty() {
@@ -127,11 +136,13 @@ pub fn to_toml(s: &Scenario) -> String {
         }
         if let Discretization::FeHex(f) = &b.discretization {
             line(w, "discretization", &string("fe_hex"));
-            line(
-                w,
-                "elements",
-                &format!("{{ layers = {}, size = {} }}", f.layers, num(f.size)),
-            );
+            if f.mesh.is_none() {
+                line(
+                    w,
+                    "elements",
+                    &format!("{{ layers = {}, size = {} }}", f.layers, num(f.size)),
+                );
+            }
             let model = match f.hourglass.model {
                 crate::fe::HourglassModel::Stiffness => "stiffness",
                 crate::fe::HourglassModel::Viscous => "viscous",

@@ -167,14 +167,26 @@ pub enum Discretization {
     FeHex(FeHex),
 }
 
-/// `discretization = "fe_hex"`: `elements = { layers, size }` and `hourglass`.
+/// `discretization = "fe_hex"`: `elements = { layers, size }` (or a `mesh` file) and
+/// `hourglass`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FeHex {
     /// Elements through a shell's wall (default 1).
     pub layers: usize,
-    /// Target element edge, m.
+    /// Target element edge, m (for a mesh file: the cube root of its mean element volume).
     pub size: f64,
     pub hourglass: crate::fe::Hourglass,
+    /// The body's mesh read from a file (`bodies.mesh`) instead of meshing its shape.
+    pub mesh: Option<MeshFile>,
+}
+
+/// `bodies.mesh = "FILE.msh"`: a Gmsh 4.1 mesh, read and checked when the scenario is.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeshFile {
+    /// The file, absolute (resolved against the scenario file's directory).
+    pub path: std::path::PathBuf,
+    /// Its hexahedra, in the file's coordinates (m).
+    pub mesh: crate::fe::HexMesh,
 }
 
 /// `[[contacts]]`: penalty contact between an SPH body and an FE body

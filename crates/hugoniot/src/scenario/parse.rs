@@ -157,6 +157,9 @@ struct Ctx<'s> {
     line_starts: Vec<usize>,
     char_marks: Vec<usize>,
     spans: SpanMap,
+    /// The scenario file's directory, against which relative file keys (`bodies.mesh`)
+    /// resolve; empty (the working directory) without a file.
+    base: PathBuf,
 }
 
 /// Spacing of `Ctx::char_marks`, bytes.
@@ -196,6 +199,10 @@ impl<'s> Ctx<'s> {
                 entries: Default::default(),
                 file: file.map(|f| f.display().to_string()),
             },
+            base: file
+                .and_then(Path::parent)
+                .map(Path::to_path_buf)
+                .unwrap_or_default(),
         }
     }
 
@@ -694,6 +701,7 @@ const BODY_KEYS: &[&str] = &[
     "discretization",
     "elements",
     "hourglass",
+    "mesh",
 ];
 const ELEMENTS_KEYS: &[&str] = &["layers", "size"];
 const HOURGLASS_KEYS: &[&str] = &["model", "coefficient"];
@@ -1330,7 +1338,9 @@ fn read_body(
         }
     };
     let shape = match t.get("shape") {
-        Some(v) => read_shape(ctx, &t.key("shape"), v, dim)?,
+        Some(v) => Some(read_shape(ctx, &t.key("shape"), v, dim)?),
+        // A finite-element body's mesh file (read_discretization).
+        None if t.get("mesh").is_some() => None,
         None => {
             return Err(t.missing(
                 ctx,
@@ -1339,7 +1349,12 @@ fn read_body(
             ))
         }
     };
-    let discretization = read_discretization(ctx, t, dim, &shape, &used[material])?;
+    let discretization = read_discretization(ctx, t, dim, shape.as_ref(), &used[material])?;
+    let shape = match (shape, &discretization) {
+        (Some(s), _) => s,
+        (None, Discretization::FeHex(FeHex { mesh: Some(m), .. })) => bounding_box(&m.mesh),
+        (None, _) => unreachable!("a body without a shape has a mesh file"),
+    };
     let spacing = match &discretization {
         Discretization::Sph => t.positive_req(ctx, "spacing", "m, the initial particle spacing")?,
         Discretization::FeHex(f) => t.positive(ctx, "spacing", "m")?.unwrap_or(f.size),
@@ -1398,20 +1413,21 @@ fn read_body(
 }
 
 /// `discretization` (`"sph"` or `"fe_hex"`) with, for `"fe_hex"`, `elements = { layers,
-/// size }` and `hourglass = { model, coefficient }`: 3D, a `box` or `shell` shape, a
-/// material with strength.
+/// size }` (or a `mesh` file instead of the shape) and `hourglass = { model,
+/// coefficient }`: 3D, a `box`, `shell` or `cylinder` shape, a material with strength.
+/// `shape` is None only where the body has a `mesh` key.
 fn read_discretization(
     ctx: &mut Ctx,
     t: &Tab,
     dim: usize,
-    shape: &Shape,
+    shape: Option<&Shape>,
     material: &Material,
 ) -> R<Discretization> {
     let kind = t
         .choice(ctx, "discretization", &["sph", "fe_hex"])?
         .unwrap_or("sph");
     if kind == "sph" {
-        for k in ["elements", "hourglass"] {
+        for k in ["elements", "hourglass", "mesh"] {
             if t.get(k).is_some() {
                 return Err(t
                     .bad(ctx, k, format!("`{k}` is for finite-element bodies"))
@@ -1427,10 +1443,32 @@ fn read_discretization(
             "finite-element bodies are three-dimensional",
         ));
     }
-    if !matches!(shape, Shape::Box { .. } | Shape::Shell { .. }) {
+    if shape.is_some() && t.get("mesh").is_some() {
         return Err(t
-            .bad(ctx, "shape", "an fe_hex body meshes a `box` or a `shell`")
-            .with_help("use shape = { box = ... } or { shell = ... }".into()));
+            .bad(
+                ctx,
+                "mesh",
+                "a body has either a `shape` or a `mesh` file, not both",
+            )
+            .with_help("remove `shape` (the mesh file gives the body) or `mesh`".into()));
+    }
+    if let Some(shape) = shape {
+        if !matches!(
+            shape,
+            Shape::Box { .. } | Shape::Shell { .. } | Shape::Cylinder { .. }
+        ) {
+            return Err(t
+                .bad(
+                    ctx,
+                    "shape",
+                    "an fe_hex body meshes a `box`, a `shell` or a `cylinder`",
+                )
+                .with_help(
+                    "use shape = { box = ... }, { shell = ... } or { cylinder = ... }, or a \
+                     mesh file (mesh = \"FILE.msh\")"
+                        .into(),
+                ));
+        }
     }
     if material.strength == crate::material::Strength::None {
         return Err(t
@@ -1447,18 +1485,40 @@ fn read_discretization(
                 "give the material a `strength` table, or discretise the body as sph".into(),
             ));
     }
-    let Some(el) = t.sub(ctx, "elements")? else {
-        return Err(t.missing(ctx, "elements", "elements = { layers = 1, size = 4e-3 }"));
+    let mesh = match t.get("mesh") {
+        Some(_) => Some(read_mesh_file(ctx, t)?),
+        None => None,
     };
-    el.allow(ctx, ELEMENTS_KEYS)?;
-    let layers = el.int(ctx, "layers")?.unwrap_or(1);
-    el.check(
-        ctx,
-        "layers",
-        (1..=1000).contains(&layers),
-        format!("must be 1 to 1000, got {layers}"),
-    )?;
-    let size = el.positive_req(ctx, "size", "m, the target element edge")?;
+    let (layers, size) = match &mesh {
+        Some(m) => {
+            if t.get("elements").is_some() {
+                return Err(t
+                    .bad(
+                        ctx,
+                        "elements",
+                        "`elements` sizes the mesh of a shape: a mesh file gives its elements",
+                    )
+                    .with_help("remove `elements`".into()));
+            }
+            let volume = m.mesh.volume() / m.mesh.elements.len() as f64;
+            (1, volume.cbrt())
+        }
+        None => {
+            let Some(el) = t.sub(ctx, "elements")? else {
+                return Err(t.missing(ctx, "elements", "elements = { layers = 1, size = 4e-3 }"));
+            };
+            el.allow(ctx, ELEMENTS_KEYS)?;
+            let layers = el.int(ctx, "layers")?.unwrap_or(1);
+            el.check(
+                ctx,
+                "layers",
+                (1..=1000).contains(&layers),
+                format!("must be 1 to 1000, got {layers}"),
+            )?;
+            let size = el.positive_req(ctx, "size", "m, the target element edge")?;
+            (layers as usize, size)
+        }
+    };
     let mut hourglass = crate::fe::Hourglass::default();
     if let Some(h) = t.sub(ctx, "hourglass")? {
         h.allow(ctx, HOURGLASS_KEYS)?;
@@ -1480,10 +1540,47 @@ fn read_discretization(
         }
     }
     Ok(Discretization::FeHex(FeHex {
-        layers: layers as usize,
+        layers,
         size,
         hourglass,
+        mesh,
     }))
+}
+
+/// `mesh = "FILE.msh"`: a Gmsh 4.1 file of hexahedra (`fe::gmsh`), a relative path taken
+/// from the scenario file's directory (the working directory without a file).
+fn read_mesh_file(ctx: &Ctx, t: &Tab) -> R<MeshFile> {
+    let given = t.string_req(ctx, "mesh", "a Gmsh 4.1 file of hexahedra")?;
+    t.check(ctx, "mesh", !given.is_empty(), "must not be empty")?;
+    let path = ctx.base.join(given);
+    let mesh = crate::fe::gmsh::read(&path).map_err(|e| {
+        let help = match e {
+            crate::fe::gmsh::GmshError::Io(_) if Path::new(given).is_relative() => Some(
+                "a relative path is taken from the scenario file's directory (the working \
+                 directory without a file)"
+                    .to_string(),
+            ),
+            _ => None,
+        };
+        let mut err = t.bad(ctx, "mesh", format!("mesh file `{}`: {e}", path.display()));
+        err.help = help;
+        err
+    })?;
+    let path = std::path::absolute(&path).unwrap_or(path);
+    Ok(MeshFile { path, mesh })
+}
+
+/// The box that bounds a mesh's nodes (the shape of a body given by a mesh file).
+fn bounding_box(mesh: &crate::fe::HexMesh) -> Shape {
+    let mut min = vec![f64::INFINITY; 3];
+    let mut max = vec![f64::NEG_INFINITY; 3];
+    for p in &mesh.nodes {
+        for a in 0..3 {
+            min[a] = min[a].min(p[a]);
+            max[a] = max[a].max(p[a]);
+        }
+    }
+    Shape::Box { min, max }
 }
 
 /// `[[contacts]]`: `between = [SPH body, FE body]` (either order), `model = "penalty"`,

@@ -9,6 +9,7 @@ mod allocation;
 mod docs_keys;
 mod fe_contact;
 mod fe_element;
+mod fe_meshes;
 mod fe_scenario;
 mod fused_passes;
 mod impedance_mismatch;
