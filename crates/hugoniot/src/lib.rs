@@ -38,3 +38,4 @@ pub mod simulation;
 pub mod strength;
 pub mod system;
 pub mod timing;
+pub mod view;

@@ -15,6 +15,7 @@ mod colormap;
 mod run;
 #[cfg(test)]
 mod tests;
+mod view;
 
 use std::path::{Path, PathBuf};
 use std::sync::Once;

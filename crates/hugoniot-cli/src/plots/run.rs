@@ -566,6 +566,7 @@ pub(super) fn plot_run(
     out.extend(plot_profiles(dir, &plots, xt_lines)?);
     out.extend(plot_snapshots(dir, &plots)?);
     out.extend(plot_walls(dir, &plots)?);
+    out.extend(super::view::plot_views(dir, &plots)?);
     Ok(out)
 }
 

@@ -95,6 +95,35 @@ fn next_step(time: f64, dt: f64, target: f64, tiny: f64) -> (f64, bool) {
     }
 }
 
+/// The round-off allowance on times of a run ending at `end`.
+fn tiny_of(end: f64) -> f64 {
+    1e-12 * end
+}
+
+/// The first view time after `time` (infinity when none is left).
+fn next_view(views: &[crate::scenario::ViewSpec], time: f64, tiny: f64) -> f64 {
+    views
+        .iter()
+        .map(|v| v.time)
+        .filter(|&t| t > time + tiny)
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Record the views due at `time` (the run lands on each view time).
+fn write_views<const D: usize>(
+    dir: &std::path::Path,
+    sim: &Simulation<D>,
+    sc: &crate::scenario::Scenario,
+    time: f64,
+    tiny: f64,
+) -> Result<(), RunError> {
+    for spec in sc.output.views.iter().filter(|v| (v.time - time).abs() <= tiny) {
+        let view = crate::view::capture(sim, sc, spec);
+        view.write(&view.path_in(dir))?;
+    }
+    Ok(())
+}
+
 fn run_dim<const D: usize>(
     loaded: &Loaded,
     opts: &RunOptions,
@@ -145,6 +174,7 @@ fn run_dim<const D: usize>(
         out.walls.step(&sim)?;
         out.walls.snapshot(&sim)?;
         out.checkpoint(&mut sim, &mut ctr)?;
+        write_views(&dir, &sim, sc, 0.0, tiny_of(end))?;
     }
     sim.stage_times.output += out_clock.lap();
 
@@ -152,10 +182,13 @@ fn run_dim<const D: usize>(
     let mut last_checkpoint = Instant::now();
     let mut good = LastGood::new(&sim);
     let mut steps_here = 0u64;
-    let tiny = 1e-12 * end;
+    let tiny = tiny_of(end);
     while sim.time < end - tiny {
-        // Land exactly on snapshot times and on the end time.
-        let target = ctr.next_output.min(end);
+        // Land exactly on snapshot times, view times and the end time.
+        let target = ctr
+            .next_output
+            .min(end)
+            .min(next_view(&sc.output.views, sim.time, tiny));
         let (dt, lands) = next_step(sim.time, sim.dt_stable, target, tiny);
         good.keep(steps_here, &mut sim, &mut ctr, &mut out.walls);
         let mut failure = sim.advance(dt).err();
@@ -194,6 +227,7 @@ fn run_dim<const D: usize>(
             sim.time = target;
         }
         out_clock.lap();
+        write_views(&dir, &sim, sc, sim.time, tiny)?;
         out.walls.step(&sim)?;
         let at_output = sim.time >= ctr.next_output - tiny || sim.time >= end - tiny;
         let due_history = ctr.history_due(sim.time, sc.time.history_every, tiny);

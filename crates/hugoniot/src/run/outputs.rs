@@ -36,7 +36,19 @@ pub(super) fn prepare_folder(dir: &Path, sc: &Scenario, opts: &RunOptions) -> Re
     if !sc.profiles.is_empty() {
         std::fs::create_dir_all(dir.join("profiles")).map_err(|e| with_path(dir, e))?;
     }
+    let views = dir.join("views");
+    if !sc.output.views.is_empty() {
+        std::fs::create_dir_all(&views).map_err(|e| with_path(dir, e))?;
+    }
     if !opts.resume {
+        // A fresh run's views replace an earlier run's.
+        if let Ok(entries) = std::fs::read_dir(&views) {
+            for path in entries.flatten().map(|e| e.path()) {
+                if path.extension().is_some_and(|x| x == "json") {
+                    std::fs::remove_file(&path).map_err(|e| with_path(&path, e))?;
+                }
+            }
+        }
         remove_snapshots_from(&dir.join("snapshots"), 0)
             .map_err(|e| with_path(&dir.join("snapshots"), e))?;
         // A fresh run's checkpoints must not mix with an earlier run's.

@@ -217,7 +217,30 @@ pub fn to_toml(s: &Scenario) -> String {
     line(w, "directory", &string(&out.directory.to_string_lossy()));
     line(w, "snapshot_fields", &fields(&out.snapshot_fields));
     line(w, "plots", &out.plots.to_string());
+    if !out.views.is_empty() {
+        let items: Vec<String> = out.views.iter().map(view).collect();
+        let _ = writeln!(w, "views = [\n  {},\n]", items.join(",\n  "));
+    }
     o
+}
+
+/// One `output.views` entry as an inline table.
+fn view(v: &ViewSpec) -> String {
+    let look = match &v.from {
+        ViewFrom::Direction { direction, up } => {
+            let mut s = format!("direction = {}", vector(direction));
+            if let Some(u) = up {
+                let _ = write!(s, ", up = {}", vector(u));
+            }
+            s
+        }
+        f => format!("from = {}", string(f.name())),
+    };
+    format!(
+        "{{ time = {}, {look}, name = {} }}",
+        num(v.time),
+        string(&v.name)
+    )
 }
 
 fn line(w: &mut String, k: &str, v: &str) {

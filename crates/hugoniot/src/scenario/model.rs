@@ -336,4 +336,40 @@ pub struct OutputConfig {
     pub snapshot_fields: Vec<Field>,
     /// default true.
     pub plots: bool,
+    /// `views`: pictures of the 3D scene at chosen times (default none).
+    pub views: Vec<ViewSpec>,
+}
+
+/// One `output.views` entry: a picture of the scene at `time`, seen from `from`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ViewSpec {
+    /// s, in [0, time.end].
+    pub time: f64,
+    pub from: ViewFrom,
+    /// The file name's label (default the `from` name, `view<i>` for a direction).
+    pub name: String,
+}
+
+/// Where a view looks from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ViewFrom {
+    /// Down onto the (first) wall, along minus its normal.
+    Top,
+    /// Along the in-wall axis perpendicular to the plane of incidence.
+    Side,
+    /// Along `direction`, with `up` (default the wall normal, or z) towards the top.
+    Direction {
+        direction: Vec<f64>,
+        up: Option<Vec<f64>>,
+    },
+}
+
+impl ViewFrom {
+    pub fn name(&self) -> &'static str {
+        match self {
+            ViewFrom::Top => "top",
+            ViewFrom::Side => "side",
+            ViewFrom::Direction { .. } => "direction",
+        }
+    }
 }

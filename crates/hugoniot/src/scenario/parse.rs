@@ -716,7 +716,8 @@ const CONTACT_KEYS: &[&str] = &["model", "stiffness"];
 const SYMMETRY_PLANE_KEYS: &[&str] = &["point", "normal"];
 const PROBE_KEYS: &[&str] = &["name", "at", "follow", "fields"];
 const PROFILE_KEYS: &[&str] = &["name", "from", "to", "points", "fields"];
-const OUTPUT_KEYS: &[&str] = &["directory", "snapshot_fields", "plots"];
+const OUTPUT_KEYS: &[&str] = &["directory", "snapshot_fields", "plots", "views"];
+const VIEW_KEYS: &[&str] = &["time", "from", "direction", "up", "name"];
 
 /// Every key the parser accepts, as (table, key), from the lists it checks keys against.
 ///
@@ -764,6 +765,7 @@ pub fn known_keys() -> Vec<(String, &'static str)> {
     add("probes", PROBE_KEYS);
     add("profiles", PROFILE_KEYS);
     add("output", OUTPUT_KEYS);
+    add("output.views", VIEW_KEYS);
     out
 }
 
@@ -883,7 +885,7 @@ fn read_scenario(ctx: &mut Ctx, root: &Tab, file: Option<&Path>) -> R<Scenario> 
         }
         profiles.push(profile);
     }
-    let output = read_output(ctx, root, file)?;
+    let output = read_output(ctx, root, file, dimension, time.end)?;
     Ok(Scenario {
         title,
         dimension,
@@ -1831,7 +1833,13 @@ fn read_profile(ctx: &mut Ctx, t: &Tab, dim: usize) -> R<Profile> {
 
 /// `[output]`: `directory` (default `out/<file stem>`, `out/scenario` without a file),
 /// `snapshot_fields` (default pressure, density, velocity), `plots` (default true).
-fn read_output(ctx: &mut Ctx, root: &Tab, file: Option<&Path>) -> R<OutputConfig> {
+fn read_output(
+    ctx: &mut Ctx,
+    root: &Tab,
+    file: Option<&Path>,
+    dimension: usize,
+    end: f64,
+) -> R<OutputConfig> {
     let default_dir = || {
         let stem = file
             .and_then(|f| f.file_stem())
@@ -1844,9 +1852,36 @@ fn read_output(ctx: &mut Ctx, root: &Tab, file: Option<&Path>) -> R<OutputConfig
             directory: default_dir(),
             snapshot_fields: DEFAULT_FIELDS.to_vec(),
             plots: true,
+            views: Vec::new(),
         });
     };
     t.allow(ctx, OUTPUT_KEYS)?;
+    let mut views = Vec::new();
+    let view_tabs = t.tables(ctx, "views")?;
+    if !view_tabs.is_empty() && dimension != 3 {
+        return Err(t.bad(
+            ctx,
+            "views",
+            format!("views need a 3D scene (dimension = 3, not {dimension})"),
+        ));
+    }
+    for (i, v) in view_tabs.iter().enumerate() {
+        let view = read_view(ctx, v, i, end)?;
+        if views
+            .iter()
+            .any(|w: &ViewSpec| w.name == view.name && w.time == view.time)
+        {
+            return Err(v.bad(
+                ctx,
+                "name",
+                format!(
+                    "two views named \"{}\" at t = {:e} s would write the same file",
+                    view.name, view.time
+                ),
+            ));
+        }
+        views.push(view);
+    }
     let directory = match t.string(ctx, "directory")? {
         Some(d) => {
             t.check(ctx, "directory", !d.is_empty(), "must not be empty")?;
@@ -1860,7 +1895,85 @@ fn read_output(ctx: &mut Ctx, root: &Tab, file: Option<&Path>) -> R<OutputConfig
             .fields(ctx, "snapshot_fields")?
             .unwrap_or(DEFAULT_FIELDS.to_vec()),
         plots: t.boolean(ctx, "plots")?.unwrap_or(true),
+        views,
     })
+}
+
+/// `output.views[i]`: `time` (s, in [0, end], required), and either `from` ("top" |
+/// "side") or `direction` (a 3-vector, with `up` optional, not along it); `name` (the
+/// file label, default the `from` value or `view<i>`, letters, digits, `-` and `_`).
+fn read_view(ctx: &mut Ctx, t: &Tab, i: usize, end: f64) -> R<ViewSpec> {
+    t.allow(ctx, VIEW_KEYS)?;
+    let time = t.num_req(ctx, "time", "s, when the picture is taken")?;
+    t.check(
+        ctx,
+        "time",
+        time >= 0.0,
+        format!("must be >= 0 (s), got {time:e}"),
+    )?;
+    t.check(
+        ctx,
+        "time",
+        time <= end,
+        format!("t = {time:e} s is past the end of the run (time.end = {end:e} s)"),
+    )?;
+    let choice = t.choice(ctx, "from", &["top", "side"])?;
+    let direction = t.vec(ctx, "direction", 3, "the viewing direction")?;
+    let up = t.vec(ctx, "up", 3, "the screen's up direction")?;
+    let from = match (choice, direction) {
+        (Some(_), Some(_)) => {
+            return Err(t.bad(ctx, "direction", "give either `from` or `direction`, not both"))
+        }
+        (None, None) => {
+            return Err(t.missing(
+                ctx,
+                "from",
+                "\"top\" or \"side\", or a `direction = [dx, dy, dz]`",
+            ))
+        }
+        (Some(c), None) => {
+            if up.is_some() {
+                return Err(t.bad(ctx, "up", "only with `direction` (`from` sets its own)"));
+            }
+            if c == "top" {
+                ViewFrom::Top
+            } else {
+                ViewFrom::Side
+            }
+        }
+        (None, Some(d)) => {
+            nonzero(ctx, t, "direction", &d)?;
+            if let Some(u) = &up {
+                let c = crate::view::cross(&[d[0], d[1], d[2]], &[u[0], u[1], u[2]]);
+                let n = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+                t.check(
+                    ctx,
+                    "up",
+                    n(&c) > 1e-9 * n(&d) * n(u),
+                    "must be non-zero and not along `direction`",
+                )?;
+            }
+            ViewFrom::Direction { direction: d, up }
+        }
+    };
+    let name = match t.string(ctx, "name")? {
+        Some(s) => {
+            t.check(
+                ctx,
+                "name",
+                !s.is_empty()
+                    && s.bytes()
+                        .all(|b| b.is_ascii_alphanumeric() || b == b'-' || b == b'_'),
+                "a file label: letters, digits, `-` and `_`",
+            )?;
+            s.to_string()
+        }
+        None => match &from {
+            ViewFrom::Direction { .. } => format!("view{i}"),
+            f => f.name().to_string(),
+        },
+    };
+    Ok(ViewSpec { time, from, name })
 }
 
 #[cfg(test)]
