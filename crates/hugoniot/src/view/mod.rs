@@ -107,5 +107,3 @@ pub(crate) fn unit(a: &[f64; 3]) -> Option<[f64; 3]> {
     (n > 1e-12).then(|| a.map(|x| x / n))
 }
 
-#[cfg(test)]
-mod tests;

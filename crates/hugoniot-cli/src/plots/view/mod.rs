@@ -12,6 +12,9 @@ use plotters::prelude::*;
 use super::{draw_colorbar, ensure_font, padded_range, perr, tick_formatter, ColorMap};
 use super::{FONT, HEIGHT, WIDTH};
 
+#[cfg(test)]
+mod tests;
+
 /// Every `views/*.json` of the run in `dir`, drawn into `plots`.
 pub(super) fn plot_views(dir: &Path, plots: &Path) -> Result<Vec<PathBuf>> {
     let Ok(entries) = std::fs::read_dir(dir.join("views")) else {
