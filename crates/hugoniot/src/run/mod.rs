@@ -117,7 +117,12 @@ fn write_views<const D: usize>(
     time: f64,
     tiny: f64,
 ) -> Result<(), RunError> {
-    for spec in sc.output.views.iter().filter(|v| (v.time - time).abs() <= tiny) {
+    for spec in sc
+        .output
+        .views
+        .iter()
+        .filter(|v| (v.time - time).abs() <= tiny)
+    {
         let view = crate::view::capture(sim, sc, spec);
         view.write(&view.path_in(dir))?;
     }

@@ -1922,7 +1922,11 @@ fn read_view(ctx: &mut Ctx, t: &Tab, i: usize, end: f64) -> R<ViewSpec> {
     let up = t.vec(ctx, "up", 3, "the screen's up direction")?;
     let from = match (choice, direction) {
         (Some(_), Some(_)) => {
-            return Err(t.bad(ctx, "direction", "give either `from` or `direction`, not both"))
+            return Err(t.bad(
+                ctx,
+                "direction",
+                "give either `from` or `direction`, not both",
+            ))
         }
         (None, None) => {
             return Err(t.missing(

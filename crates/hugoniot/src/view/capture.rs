@@ -42,15 +42,14 @@ pub fn capture<const D: usize>(sim: &Simulation<D>, sc: &Scenario, spec: &ViewSp
     let cam = camera(sc, &spec.from);
     let planes = mirrors(sc);
     let p = &sim.sph.particles;
-    let mut parts: Vec<([f64; 3], f32)> = p
-        .x
-        .iter()
-        .zip(&p.v)
-        .map(|(x, v)| {
-            let v = to3(v);
-            (to3(x), dot(&v, &v).sqrt() as f32)
-        })
-        .collect();
+    let mut parts: Vec<([f64; 3], f32)> =
+        p.x.iter()
+            .zip(&p.v)
+            .map(|(x, v)| {
+                let v = to3(v);
+                (to3(x), dot(&v, &v).sqrt() as f32)
+            })
+            .collect();
     mirror_all(&mut parts, &planes, |(x, s), m| (reflect(x, m), *s));
 
     // The exterior faces of the live elements, less those on a symmetry plane (inside
@@ -120,7 +119,10 @@ fn wall_rectangle<const D: usize>(
         None => {
             let mut lo = [f64::INFINITY; 2];
             let mut hi = [f64::NEG_INFINITY; 2];
-            let all = parts.iter().map(|p| p.0).chain(faces.iter().flatten().copied());
+            let all = parts
+                .iter()
+                .map(|p| p.0)
+                .chain(faces.iter().flatten().copied());
             for x in all {
                 let d = [x[0] - o[0], x[1] - o[1], x[2] - o[2]];
                 for (k, tk) in [t1, t2].iter().enumerate() {

@@ -106,4 +106,3 @@ pub(crate) fn unit(a: &[f64; 3]) -> Option<[f64; 3]> {
     let n = dot(a, a).sqrt();
     (n > 1e-12).then(|| a.map(|x| x / n))
 }
-

@@ -1,6 +1,6 @@
 //! `plots/view_<name>_<time>.png`: each view a run recorded in `views/` (hugoniot::view),
 //! drawn as a projection: the walls as outlined rectangles behind everything, then the FE
-//! bodies' exterior faces (flat Lambert grey) and the particles (dots coloured by speed,
+//! bodies' exterior faces (flat Lambert grey, lit from behind the viewer) and the particles (dots coloured by speed,
 //! m/s) back to front (painter's algorithm).
 
 use std::path::{Path, PathBuf};
@@ -141,12 +141,22 @@ pub fn view_png(path: &Path, view: &View) -> Result<()> {
             .map_err(perr)?;
         let mut ring = c.to_vec();
         ring.push(c[0]);
-        area.draw(&PathElement::new(ring, RGBColor(60, 70, 110).stroke_width(3)))
-            .map_err(perr)?;
+        area.draw(&PathElement::new(
+            ring,
+            RGBColor(60, 70, 110).stroke_width(3),
+        ))
+        .map_err(perr)?;
     }
 
     let speeds: Vec<f64> = view.speeds.iter().map(|&v| f64::from(v)).collect();
     let map = ColorMap::for_values(&speeds, false);
+    // The light comes from behind the viewer, a little from the upper left, so that
+    // faces at the same angle to the view differ (two-sided: |n . light|).
+    let light = {
+        let l = [0, 1, 2].map(|k| d[k] - 0.5 * u[k] + 0.3 * r[k]);
+        let n = dot(&l, &l).sqrt();
+        l.map(|x| x / n)
+    };
     let mut items: Vec<(f64, Item)> = Vec::with_capacity(view.points.len() + view.faces.len());
     for q in &view.faces {
         let c = q.map(|p| d3(&p));
@@ -158,7 +168,11 @@ pub fn view_png(path: &Path, view: &View) -> Result<()> {
             e1[0] * e2[1] - e1[1] * e2[0],
         ];
         let len = dot(&n, &n).sqrt();
-        let lambert = if len > 0.0 { dot(&n, &d).abs() / len } else { 0.0 };
+        let lambert = if len > 0.0 {
+            dot(&n, &light).abs() / len
+        } else {
+            0.0
+        };
         let grey = (70.0 + 160.0 * lambert).round() as u8;
         let depth = c.iter().map(|p| dot(p, &d)).sum::<f64>() / 4.0;
         items.push((depth, Item::Face(c.map(|p| at(&p)), grey)));
@@ -169,7 +183,9 @@ pub fn view_png(path: &Path, view: &View) -> Result<()> {
     }
     // Back to front: the farthest (largest depth along the view direction) first.
     items.sort_by(|a, b| b.0.total_cmp(&a.0));
-    let radius = (0.5 * view.spacing * s * pw / (x1 - x0)).clamp(1.0, 12.0).ceil() as i32;
+    let radius = (0.5 * view.spacing * s * pw / (x1 - x0))
+        .clamp(1.0, 12.0)
+        .ceil() as i32;
     for (_, item) in &items {
         match item {
             Item::Face(c, g) => {
@@ -178,8 +194,11 @@ pub fn view_png(path: &Path, view: &View) -> Result<()> {
                     .map_err(perr)?;
                 let mut ring = c.to_vec();
                 ring.push(c[0]);
-                area.draw(&PathElement::new(ring, RGBColor(40, 40, 40).stroke_width(1)))
-                    .map_err(perr)?;
+                area.draw(&PathElement::new(
+                    ring,
+                    RGBColor(40, 40, 40).stroke_width(1),
+                ))
+                .map_err(perr)?;
             }
             Item::Dot(p, v) => {
                 area.draw(&Circle::new(*p, radius, map.color(*v).filled()))

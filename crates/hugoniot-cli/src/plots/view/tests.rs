@@ -62,7 +62,10 @@ fn views_parse_echo_and_errors() {
     let loaded = scenario::parse(&scenario_text(VIEWS, ""), None).unwrap();
     let v = &loaded.scenario.output.views;
     assert_eq!(v.len(), 3);
-    assert_eq!((v[0].time, &v[0].from, v[0].name.as_str()), (1e-6, &ViewFrom::Side, "side"));
+    assert_eq!(
+        (v[0].time, &v[0].from, v[0].name.as_str()),
+        (1e-6, &ViewFrom::Side, "side")
+    );
     assert_eq!(v[1].from, ViewFrom::Top);
     assert_eq!(v[2].name, "oblique");
     assert!(matches!(v[2].from, ViewFrom::Direction { up: None, .. }));
@@ -70,7 +73,10 @@ fn views_parse_echo_and_errors() {
     let again = scenario::parse(&echo, None).unwrap();
     assert_eq!(again.scenario, loaded.scenario, "{echo}");
 
-    let e = err(&scenario_text(r#"views = [ { time = 3.0e-6, from = "top" } ]"#, ""));
+    let e = err(&scenario_text(
+        r#"views = [ { time = 3.0e-6, from = "top" } ]"#,
+        "",
+    ));
     assert_eq!(e.key, "output.views[0].time", "{e}");
     assert!(e.to_string().contains("past the end"), "{e}");
     let e = err(&scenario_text(
@@ -96,7 +102,10 @@ fn views_parse_echo_and_errors() {
         "",
     ));
     assert_eq!(e.key, "output.views[1].name", "{e}");
-    let e = err(&scenario_text(r#"views = [ { time = 1.0e-6, from = "top", zoom = 2 } ]"#, ""));
+    let e = err(&scenario_text(
+        r#"views = [ { time = 1.0e-6, from = "top", zoom = 2 } ]"#,
+        "",
+    ));
     assert_eq!(e.key, "output.views[0].zoom", "{e}");
 }
 
