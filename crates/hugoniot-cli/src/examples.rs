@@ -22,5 +22,8 @@ pub const ALL: &[(&str, &str)] = &[
     example!("bird_hemispherical"),
     example!("bird_flat_cylinder"),
     example!("bird_steady_state"),
+    example!("capsule_25"),
+    example!("capsule_25_spin"),
+    example!("capsule_100"),
     example!("bench_impact_3d"),
 ];

@@ -57,7 +57,7 @@ enum Command {
     },
     /// Print a shipped example scenario (without NAME: list them).
     Example { name: Option<String> },
-    /// Run the validation cases (docs/validation.md V1-V5) and print one table against the
+    /// Run the validation cases (docs/validation.md V1-V6) and print one table against the
     /// analytic references (seed results beside them); exit code 5 when a case fails.
     Validate {
         /// The paper's resolution for every case (default: reduced where that still

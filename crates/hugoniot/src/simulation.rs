@@ -335,6 +335,10 @@ impl<const D: usize> Simulation<D> {
                 f.hourglass,
                 Default::default(),
             )
+            .map(|mut body| {
+                body.erode_inverted = f.erode_inverted;
+                body
+            })
             .map_err(|e| {
                 let key = if f.mesh.is_some() { "mesh" } else { "shape" };
                 loaded.spans.error(

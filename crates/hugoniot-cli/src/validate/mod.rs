@@ -1,6 +1,8 @@
-//! `hugoniot validate`: run every validation case the code can run (docs/validation.md V1-V5)
+//! `hugoniot validate`: run every validation case the code can run (docs/validation.md V1-V6)
 //! and compare with the analytic references; seed results (another code's numbers) are
 //! shown beside them, never judged.
+
+mod v6;
 
 use anyhow::{anyhow, Context, Result};
 use hugoniot::analytic::elastic_plastic::{impedance_match_elastic_plastic, ElasticPlastic};
@@ -21,6 +23,8 @@ pub enum Check {
     Absolute(f64),
     /// computed > reference.
     Greater,
+    /// computed <= reference (1 + tol): a bound.
+    AtMost(f64),
     /// Shown, not judged (seed results and figures without a reference).
     Info,
 }
@@ -46,6 +50,7 @@ impl Row {
             Check::Relative(t) => c.is_finite() && (c / r - 1.0).abs() <= t,
             Check::Absolute(t) => c.is_finite() && (c - r).abs() <= t,
             Check::Greater => c > r,
+            Check::AtMost(t) => c.is_finite() && c <= r * (1.0 + t),
             Check::Info => return None,
         })
     }
@@ -63,6 +68,7 @@ impl Row {
                 format!("{num} {}", self.unit).trim().to_string()
             }
             (Some(r), Check::Greater) => format!("{:+.4} {}", self.computed - r, self.unit),
+            (Some(r), Check::AtMost(_)) => format!("{:+.3}%", (self.computed / r - 1.0) * 100.0),
             _ => String::new(),
         }
     }
@@ -72,6 +78,8 @@ impl Row {
             Check::Relative(t) => format!("{}%", t * 100.0),
             Check::Absolute(t) => format!("{t:.4} {}", self.unit).trim().to_string(),
             Check::Greater => "> reference".into(),
+            Check::AtMost(t) if t > 0.0 => format!("<= reference + {}%", t * 100.0),
+            Check::AtMost(_) => "<= reference".into(),
             Check::Info => String::new(),
         }
     }
@@ -81,7 +89,7 @@ impl Row {
 const SNAPSHOTS_PER_US: usize = 4;
 
 /// The validation cases, in order.
-pub const CASES: &[&str] = &["V1", "V2", "V3", "V4", "V5"];
+pub const CASES: &[&str] = &["V1", "V2", "V3", "V4", "V5", "V6"];
 
 fn example(name: &str) -> Result<&'static str> {
     crate::examples::ALL
@@ -981,6 +989,10 @@ pub fn validate(set: Settings, case: Option<&str>, out: &Path) -> Result<Vec<Row
     if want("V5") {
         eprintln!("V5: bird strike, gelatine prism on a rigid plate at 75-250 m/s ...");
         v5(set, &dir("V5"), &mut rows)?;
+    }
+    if want("V6") {
+        eprintln!("V6: water-filled ABS capsule on a rigid wall at 45 degrees ...");
+        v6::v6(set, &dir("V6"), &mut rows)?;
     }
     Ok(rows)
 }

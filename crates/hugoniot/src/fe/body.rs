@@ -229,6 +229,10 @@ pub struct FeBody {
     /// The largest von Mises stress any element has carried since the start, Pa, when and
     /// in which element (the summary's `fe.BODY.max_von_mises*`).
     pub peak_von_mises: Peak,
+    /// Erode an element that inverts instead of stopping the run (`erode_inverted`), and
+    /// how many have been eroded so (they count among the failed elements too).
+    pub erode_inverted: bool,
+    pub inverted: usize,
     /// For node n, its (element, local node) pairs: `adjacency[start[n]..start[n + 1]]`.
     adjacency: Vec<(u32, u8)>,
     start: Vec<u32>,
@@ -310,6 +314,8 @@ impl FeBody {
             hourglass_energy: 0.0,
             time: 0.0,
             peak_von_mises: Peak::default(),
+            erode_inverted: false,
+            inverted: 0,
             mesh,
             adjacency,
             start: count,
@@ -400,6 +406,7 @@ impl FeBody {
         let (x, v, mesh) = (&self.x, &self.v, &self.mesh);
         let mat = &self.material;
         let (hg, bulk) = (self.hourglass, self.bulk);
+        let erode_inverted = self.erode_inverted;
         let div: Vec<Result<f64, ElementFailure>> = self
             .elements
             .par_iter_mut()
@@ -413,12 +420,25 @@ impl FeBody {
                 let c = &mesh.elements[k];
                 let xe: Nodes = std::array::from_fn(|l| x[c[l] as usize]);
                 let ve: Nodes = std::array::from_fn(|l| v[c[l] as usize]);
-                update_element(el, k, &xe, &ve, dt, time, mat, hg, bulk)
+                match update_element(el, k, &xe, &ve, dt, time, mat, hg, bulk) {
+                    Err(e) if erode_inverted && e.quantity == INVERTED => {
+                        erode(el, time);
+                        Ok(f64::NAN)
+                    }
+                    r => r,
+                }
             })
             .collect();
         let mut out = Vec::with_capacity(div.len());
         for d in div {
-            out.push(d?);
+            let d = d?;
+            // (NaN marks an element eroded for inverting this step.)
+            if d.is_nan() {
+                self.inverted += 1;
+                out.push(0.0);
+            } else {
+                out.push(d);
+            }
         }
         self.hourglass_energy += self.elements.iter().map(|e| e.hourglass_work).sum::<f64>();
         for (k, el) in self.elements.iter().enumerate() {
@@ -489,6 +509,7 @@ impl FeBody {
         c.val(&mut self.peak_von_mises.value);
         c.val(&mut self.peak_von_mises.time);
         c.usize(&mut self.peak_von_mises.element);
+        c.usize(&mut self.inverted);
     }
 
     /// The centre of element `k` (the mean of its nodes), m.
@@ -501,6 +522,19 @@ impl FeBody {
     pub fn failed(&self) -> usize {
         self.elements.iter().filter(|e| !e.alive()).count()
     }
+}
+
+/// The quantity an inverted element reports.
+const INVERTED: &str = "min det J / mean";
+
+/// Erosion: the element leaves the mesh at `time`; its mass stays on its nodes.
+fn erode(el: &mut Element, time: f64) {
+    el.failed_at = time;
+    el.force = [[0.0; 3]; 8];
+    el.hourglass_work = 0.0;
+    el.strength.stress_dev = [0.0; 6];
+    el.q = 0.0;
+    el.damage = el.damage.max(1.0);
 }
 
 /// One element over one step (see `FeBody::update`).
@@ -526,7 +560,7 @@ fn update_element(
     if !valid {
         return Err(ElementFailure {
             element: k,
-            quantity: "min det J / mean",
+            quantity: INVERTED,
             value: g.min_jacobian_ratio,
         });
     }
@@ -597,12 +631,7 @@ fn update_element(
         });
     }
     if el.damage >= 1.0 {
-        // Erosion: the element leaves the mesh; its mass stays on its nodes.
-        el.failed_at = time;
-        el.force = [[0.0; 3]; 8];
-        el.hourglass_work = 0.0;
-        el.strength.stress_dev = [0.0; 6];
-        el.q = 0.0;
+        erode(el, time);
         return Ok(div);
     }
     // The bulk viscosity in compression.

@@ -91,6 +91,9 @@ pub(super) fn finish<const D: usize>(
     for b in &sim.fe {
         let key = |k: &str| format!("fe.{}.{k}", b.name);
         metrics.insert(key("failed_elements"), b.failed() as f64);
+        if b.erode_inverted {
+            metrics.insert(key("inverted_elements"), b.inverted as f64);
+        }
         metrics.insert(key("hourglass_energy"), b.hourglass_energy);
         // Its share of the body's internal energy at the end (the hourglass work is
         // counted apart from it).

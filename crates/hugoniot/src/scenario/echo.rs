@@ -163,6 +163,9 @@ pub fn to_toml(s: &Scenario) -> String {
                     num(f.hourglass.coefficient)
                 ),
             );
+            if f.erode_inverted {
+                line(w, "erode_inverted", "true");
+            }
         }
     }
 

@@ -181,6 +181,9 @@ pub struct FeHex {
     pub hourglass: crate::fe::Hourglass,
     /// The body's mesh read from a file (`bodies.mesh`) instead of meshing its shape.
     pub mesh: Option<MeshFile>,
+    /// An element that inverts is eroded instead of stopping the run (LS-DYNA's
+    /// `*CONTROL_TIMESTEP` ERODE = 1), default false.
+    pub erode_inverted: bool,
 }
 
 /// `bodies.mesh = "FILE.msh"`: a Gmsh 4.1 mesh, read and checked when the scenario is.

@@ -709,6 +709,7 @@ const BODY_KEYS: &[&str] = &[
     "elements",
     "hourglass",
     "mesh",
+    "erode_inverted",
 ];
 const ELEMENTS_KEYS: &[&str] = &["layers", "size"];
 const HOURGLASS_KEYS: &[&str] = &["model", "coefficient"];
@@ -1448,7 +1449,7 @@ fn read_discretization(
         .choice(ctx, "discretization", &["sph", "fe_hex"])?
         .unwrap_or("sph");
     if kind == "sph" {
-        for k in ["elements", "hourglass", "mesh"] {
+        for k in ["elements", "hourglass", "mesh", "erode_inverted"] {
             if t.get(k).is_some() {
                 return Err(t
                     .bad(ctx, k, format!("`{k}` is for finite-element bodies"))
@@ -1560,11 +1561,13 @@ fn read_discretization(
             hourglass.coefficient = c;
         }
     }
+    let erode_inverted = t.boolean(ctx, "erode_inverted")?.unwrap_or(false);
     Ok(Discretization::FeHex(FeHex {
         layers,
         size,
         hourglass,
         mesh,
+        erode_inverted,
     }))
 }
 
