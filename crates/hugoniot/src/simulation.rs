@@ -562,9 +562,9 @@ impl<const D: usize> SphSystem<D> {
             .par_iter_mut()
             .zip(p.stress_dev.par_iter_mut())
             .zip(p.pressure.par_iter())
-            .zip(p.material.par_iter())
-            .for_each(|(((damage, s), &pr), &m)| {
-                mats[m as usize].failure.check_stress(pr, s, damage);
+            .zip(p.material.par_iter().zip(p.plastic_strain.par_iter()))
+            .for_each(|(((damage, s), &pr), (&m, &eps))| {
+                mats[m as usize].failure.check_stress(pr, s, eps, damage);
             });
     }
 }

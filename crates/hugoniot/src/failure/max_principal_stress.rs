@@ -54,7 +54,7 @@ impl FailureModel for MaxPrincipalStress {
         true
     }
     #[inline]
-    fn check_stress(&self, pressure: f64, s: &mut [f64; 6], damage: &mut f64) {
+    fn check_stress(&self, pressure: f64, s: &mut [f64; 6], _plastic_strain: f64, damage: &mut f64) {
         if *damage < 1.0 {
             let sigma = [
                 [s[0] - pressure, s[3], s[5]],
@@ -86,7 +86,7 @@ mod tests {
         // Uniaxial tension sigma_xx = 60 MPa: p = -20 MPa, S = (40, -20, -20) MPa.
         let mut s = [40e6, -20e6, -20e6, 0.0, 0.0, 0.0];
         let mut d = 0.0;
-        m.check_stress(-20e6, &mut s, &mut d);
+        m.check_stress(-20e6, &mut s, 0.0, &mut d);
         assert_eq!(d, 1.0);
         assert_eq!(s, [0.0; 6]);
         assert!(!m.carries_shear(d));
@@ -96,7 +96,7 @@ mod tests {
         // 40 MPa tension: intact.
         let mut s = [80e6 / 3.0, -40e6 / 3.0, -40e6 / 3.0, 0.0, 0.0, 0.0];
         let mut d = 0.0;
-        m.check_stress(-40e6 / 3.0, &mut s, &mut d);
+        m.check_stress(-40e6 / 3.0, &mut s, 0.0, &mut d);
         assert_eq!(d, 0.0);
         assert!(s[0] > 0.0);
     }

@@ -27,10 +27,18 @@ pub trait FailureModel: Model {
     fn checks_stress(&self) -> bool {
         false
     }
-    /// The check on the full stress sigma = -p I + S after the strength update: may mark
-    /// the particle failed and clear its deviatoric stress `stress_dev`.
+    /// The check on the full stress sigma = -p I + S and the equivalent plastic strain
+    /// `plastic_strain` after the strength update: may mark the particle failed and clear
+    /// its deviatoric stress `stress_dev`.
     #[inline]
-    fn check_stress(&self, _pressure: f64, _stress_dev: &mut [f64; 6], _damage: &mut f64) {}
+    fn check_stress(
+        &self,
+        _pressure: f64,
+        _stress_dev: &mut [f64; 6],
+        _plastic_strain: f64,
+        _damage: &mut f64,
+    ) {
+    }
     /// The constants as text, for `hugoniot materials`.
     fn describe(&self) -> String;
 }
@@ -71,10 +79,18 @@ macro_rules! failure_registry {
             }
             /// See [`FailureModel::check_stress`].
             #[inline]
-            pub fn check_stress(&self, pressure: f64, stress_dev: &mut [f64; 6], damage: &mut f64) {
+            pub fn check_stress(
+                &self,
+                pressure: f64,
+                stress_dev: &mut [f64; 6],
+                plastic_strain: f64,
+                damage: &mut f64,
+            ) {
                 match self {
                     Failure::None => {}
-                    $( Failure::$Variant(m) => m.check_stress(pressure, stress_dev, damage), )*
+                    $( Failure::$Variant(m) => {
+                        m.check_stress(pressure, stress_dev, plastic_strain, damage)
+                    } )*
                 }
             }
             /// The constants as text (empty for `none`).
@@ -91,4 +107,5 @@ macro_rules! failure_registry {
 failure_registry! {
     PressureCutoff => pressure_cutoff::PressureCutoff,
     MaxPrincipalStress => max_principal_stress::MaxPrincipalStress,
+    PlasticStrain => plastic_strain::PlasticStrain,
 }

@@ -549,8 +549,9 @@ fn update_element(
     let st = mat.eos.evaluate(rho0, rho, e);
     let mut p = mat.failure.limit_pressure(st.pressure, &mut el.damage);
     if mat.failure.checks_stress() {
+        let eps = el.strength.plastic_strain;
         mat.failure
-            .check_stress(p, &mut el.strength.stress_dev, &mut el.damage);
+            .check_stress(p, &mut el.strength.stress_dev, eps, &mut el.damage);
         p = mat.failure.limit_pressure(st.pressure, &mut el.damage);
     }
     el.rho = rho;

@@ -389,3 +389,63 @@ fn elements_past_the_tensile_strength_erode() {
         t * 1e6
     );
 }
+
+#[test]
+fn an_element_erodes_when_its_plastic_strain_reaches_the_failure_strain() {
+    // The isochoric stretch of the yield test: the plastic strain is eps - Y / 3G past
+    // the yield strain Y / 3G = 1.295e-2; with failure_strain 1e-2 the element erodes
+    // at eps = 2.295e-2, not before.
+    use hugoniot::failure::plastic_strain::PlasticStrain;
+    let limit = 1e-2;
+    let mut m = abs();
+    m.failure = Failure::PlasticStrain(PlasticStrain {
+        failure_strain: limit,
+    });
+    let mesh = HexMesh::block([0.0; 3], [1e-3; 3], [1, 1, 1]);
+    let mut b = FeBody::new(
+        "b",
+        m,
+        mesh,
+        293.0,
+        Hourglass::default(),
+        BulkViscosity::default(),
+    )
+    .unwrap();
+    let (g, rate, dt) = (1.287e9, 100.0, 1e-6);
+    let x0 = b.x.clone();
+    let mut strain: f64 = 0.0;
+    let mut eroded_at = None;
+    while strain < 0.03 {
+        let before = b.elements[0].strength.plastic_strain;
+        strain += rate * dt;
+        let (fx, fy) = (strain.exp(), (-0.5 * strain).exp());
+        let next: Vec<[f64; 3]> = x0
+            .iter()
+            .map(|x| [fx * x[0], fy * x[1], fy * x[2]])
+            .collect();
+        prescribe(&mut b, &next, dt);
+        let el = b.elements[0];
+        if el.alive() {
+            assert!(
+                el.strength.plastic_strain < limit,
+                "intact at eps_p = {}",
+                el.strength.plastic_strain
+            );
+        } else if eroded_at.is_none() {
+            // It fails in the step that takes the plastic strain past the limit.
+            assert!(before < limit && el.strength.plastic_strain >= limit);
+            assert_eq!(el.force, [[0.0; 3]; 8]);
+            assert_eq!(el.strength.stress_dev, [0.0; 6]);
+            assert!((el.failed_at - b.time).abs() < 1e-18);
+            eroded_at = Some(strain);
+        }
+    }
+    let eps = eroded_at.expect("the element did not erode");
+    let want = limit + 50e6 / (3.0 * g);
+    eprintln!("eroded at eps = {eps:.5} against {want:.5}");
+    assert!(
+        (eps - want).abs() < 2.0 * rate * dt + 2e-4,
+        "{eps} against {want}"
+    );
+    assert_eq!(b.failed(), 1);
+}

@@ -199,6 +199,7 @@ const KEYS: &[&str] = &[
     "reference_temperature",
     "min_pressure",
     "tensile_strength",
+    "failure_strain",
     // bodies and shapes
     "name",
     "material",
@@ -277,6 +278,7 @@ const WORDS: &[&str] = &[
     "power_law_viscoplastic",
     "pressure_cutoff",
     "max_principal_stress",
+    "plastic_strain",
     "penalty",
     "repulsive",
     "mirror",
@@ -598,6 +600,7 @@ fn model(names: &'static [&'static str]) -> impl Strategy<Value = String> {
         "reference_temperature",
         "min_pressure",
         "tensile_strength",
+        "failure_strain",
     ];
     let name = prop_oneof![6 => select(names), 1 => select(WORDS)];
     (name, members(MODEL_KEYS, 5)).prop_map(|(m, kv)| {
@@ -676,10 +679,11 @@ fn structured() -> impl Strategy<Value = String> {
                 ],
             )),
             prop::option::weighted(0.3, model_or_template(
-                &["none", "pressure_cutoff", "max_principal_stress"],
+                &["none", "pressure_cutoff", "max_principal_stress", "plastic_strain"],
                 &[
                     "{ model = \"pressure_cutoff\", min_pressure = {x} }",
                     "{ model = \"max_principal_stress\", tensile_strength = {x} }",
+                    "{ model = \"plastic_strain\", failure_strain = {x} }",
                 ],
             )),
         ),
