@@ -6,7 +6,8 @@
 //! (EOS, strength, failure) are the SPH system's, and are at the end of this file.
 
 use crate::contact::{
-    fe_walls::FeWallContact, sph_fe::SphFeContact, walls::ContactParams, Contact,
+    fe_fe::FeFeContact, fe_walls::FeWallContact, sph_fe::SphFeContact, walls::ContactParams,
+    Contact,
 };
 use crate::fe::{ElementFailure, FeBody};
 use crate::scenario::{Loaded, ScenarioError};
@@ -36,6 +37,8 @@ pub struct Simulation<const D: usize> {
     pub fe: Vec<FeBody>,
     /// The penalty contacts between SPH and FE bodies.
     pub fe_contacts: Vec<SphFeContact>,
+    /// The penalty contacts between two FE bodies.
+    pub fe_fe_contacts: Vec<FeFeContact>,
     /// The rigid walls' contact with each FE body's nodes.
     pub fe_walls: Vec<FeWallContact>,
     /// Each FE body's element dilatation rates tr(D) of the last update, 1/s (the step's
@@ -75,6 +78,7 @@ impl<const D: usize> Simulation<D> {
             contact,
             fe: Vec::new(),
             fe_contacts: Vec::new(),
+            fe_fe_contacts: Vec::new(),
             fe_walls: Vec::new(),
             fe_div: Vec::new(),
             fe_failure: None,
@@ -124,6 +128,13 @@ impl<const D: usize> Simulation<D> {
                 c.val(&mut k.force_on_fe);
                 c.usize(&mut k.active);
                 c.val(&mut k.spring_energy);
+                c.val(&mut k.friction_work);
+            }
+            for k in &mut self.fe_fe_contacts {
+                c.val(&mut k.force_on_first);
+                c.usize(&mut k.active);
+                c.val(&mut k.spring_energy);
+                c.val(&mut k.friction_work);
             }
         }
     }
@@ -232,8 +243,15 @@ impl<const D: usize> Simulation<D> {
         }
         for c in &mut self.fe_contacts {
             let p = &sph.particles;
+            // The half-step velocities within a step (the FE nodes' are), else the state's.
+            let v = if sph.half.v.len() >= n {
+                &sph.half.v
+            } else {
+                &p.v
+            };
             c.apply(
                 &p.x,
+                v,
                 &p.mass,
                 &p.body,
                 n,
@@ -241,6 +259,9 @@ impl<const D: usize> Simulation<D> {
                 prm.dt,
                 &mut sph.rates.acc,
             );
+        }
+        for c in &mut self.fe_fe_contacts {
+            c.apply(&mut self.fe, prm.dt);
         }
         if self.step_dt > 0.0 && !self.contact.walls.is_empty() {
             for (b, w) in self.fe.iter_mut().zip(&mut self.fe_walls) {
@@ -257,7 +278,8 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// Energies of the particles and the FE bodies, with the energy given to the walls,
-    /// the hourglass work and the energy held by the SPH-FE penalty springs.
+    /// the hourglass work, the energy held by the FE contacts' penalty springs and the
+    /// work their friction dissipated.
     pub fn energies(&self) -> crate::diagnostics::Energies {
         let mut e = self.sph.energies();
         e.contact_work = self.contact.work;
@@ -269,7 +291,12 @@ impl<const D: usize> Simulation<D> {
         e.contact_work += self
             .fe_contacts
             .iter()
-            .map(|c| c.spring_energy)
+            .map(|c| c.spring_energy + c.friction_work)
+            .sum::<f64>();
+        e.contact_work += self
+            .fe_fe_contacts
+            .iter()
+            .map(|c| c.spring_energy + c.friction_work)
             .sum::<f64>();
         e
     }
@@ -359,12 +386,20 @@ impl<const D: usize> Simulation<D> {
             index[bi] = self.add_fe_body(body);
         }
         for c in &sc.contacts {
-            self.fe_contacts.push(SphFeContact::new(
-                c.sph as u16,
-                index[c.fe],
-                c.stiffness,
-                c.gap,
-            ));
+            let [a, b] = c.between;
+            if index[a] != usize::MAX {
+                self.fe_fe_contacts.push(FeFeContact::new(
+                    [index[a], index[b]],
+                    c.stiffness,
+                    c.gap,
+                    c.friction,
+                ));
+            } else {
+                self.fe_contacts.push(
+                    SphFeContact::new(a as u16, index[b], c.stiffness, c.gap)
+                        .with_friction(c.friction),
+                );
+            }
         }
         Ok(())
     }

@@ -12,6 +12,8 @@
 //! `GhostSource`), and `end_step` adds the step's impulse and work with the trapezoidal rule
 //! over the two half-kicks. `limit_dt` cuts the stable step for stiff penalty walls.
 
+pub(crate) mod fe_faces;
+pub mod fe_fe;
 pub mod fe_walls;
 pub mod record;
 pub mod sph_fe;

@@ -20,10 +20,14 @@
 //! the larger of the two, so that neither a light particle against a stiff face nor a
 //! heavy one against a soft face penetrates far, while s <= 1 keeps the contact
 //! oscillator within the explicit step's stability (k dt^2 / m <= 1 < 4).
+//!
+//! With `friction` mu > 0, Coulomb friction on the slip (the particle's velocity minus the
+//! face's at the projection point, its tangential part), capped so that one step never
+//! reverses the slip (`fe_faces::PenaltyLaw::pair`); its work is counted in
+//! `friction_work`.
 
-use crate::fe::hex::{self, cross, dot, sub, FACES};
+use super::fe_faces::{ExteriorFaces, FaceGrid, PenaltyLaw};
 use crate::fe::FeBody;
-use std::collections::HashMap;
 
 /// One `[[contacts]]` entry between an SPH body and an FE body.
 #[derive(Debug, Clone)]
@@ -36,28 +40,18 @@ pub struct SphFeContact {
     pub stiffness: f64,
     /// The contact distance g, m.
     pub gap: f64,
-    /// The exterior faces (element, local face) and how many elements had failed when
-    /// they were found.
-    faces: Vec<(u32, u8)>,
-    failed_seen: usize,
+    /// The Coulomb friction coefficient mu (>= 0).
+    pub friction: f64,
+    /// The FE body's exterior faces.
+    faces: ExteriorFaces,
     /// The force the particles exert on the FE body at the last evaluation, N.
     pub force_on_fe: [f64; 3],
     /// The particles in contact at the last evaluation.
     pub active: usize,
     /// The energy stored in the penalty springs at the last evaluation, J.
     pub spring_energy: f64,
-}
-
-/// A face at the current configuration.
-struct Face {
-    nodes: [u32; 4],
-    p: [[f64; 3]; 4],
-    centre: [f64; 3],
-    normal: [f64; 3],
-    /// K A^2 / V of its element, N/m.
-    segment_stiffness: f64,
-    /// Half the element's thickness normal to the face, m.
-    half_depth: f64,
+    /// The work friction dissipated since t = 0, J.
+    pub friction_work: f64,
 }
 
 impl SphFeContact {
@@ -67,21 +61,30 @@ impl SphFeContact {
             fe_body,
             stiffness,
             gap,
-            faces: Vec::new(),
-            failed_seen: usize::MAX,
+            friction: 0.0,
+            faces: ExteriorFaces::default(),
             force_on_fe: [0.0; 3],
             active: 0,
             spring_energy: 0.0,
+            friction_work: 0.0,
         }
     }
 
+    /// With Coulomb friction of coefficient `mu`.
+    pub fn with_friction(mut self, mu: f64) -> Self {
+        self.friction = mu;
+        self
+    }
+
     /// The contact forces at the current positions: added to the accelerations `acc` of
-    /// the first `n` particles (positions `x`, masses `mass`, bodies `body`) and to the FE
-    /// body's nodal forces. `dt` is the step (infinite before the first).
+    /// the first `n` particles (positions `x`, velocities `v` (the half-step ones within a
+    /// step), masses `mass`, bodies `body`) and to the FE body's nodal forces. `dt` is the
+    /// step (infinite before the first).
     #[allow(clippy::too_many_arguments)]
     pub fn apply<const D: usize>(
         &mut self,
         x: &[[f64; D]],
+        v: &[[f64; D]],
         mass: &[f64],
         body: &[u16],
         n: usize,
@@ -90,111 +93,38 @@ impl SphFeContact {
         acc: &mut [[f64; D]],
     ) {
         assert!(D == 3, "SPH-FE contact is three-dimensional");
-        let failed = fe.failed();
-        if failed != self.failed_seen {
-            let alive: Vec<bool> = fe.elements.iter().map(|e| e.alive()).collect();
-            self.faces = fe.mesh.exterior_faces(&alive);
-            self.failed_seen = failed;
-        }
-        let faces: Vec<Face> = self
-            .faces
-            .iter()
-            .map(|&(e, f)| {
-                let c = fe.mesh.elements[e as usize];
-                let nodes = FACES[f as usize].map(|l| c[l]);
-                let p = nodes.map(|k| fe.x[k as usize]);
-                let a = hex::face_area_vector(p);
-                let area = hex::norm(a);
-                let el = &fe.elements[e as usize];
-                let k_bulk = el.rho * el.c * el.c;
-                Face {
-                    nodes,
-                    p,
-                    centre: std::array::from_fn(|k| 0.25 * (p[0][k] + p[1][k] + p[2][k] + p[3][k])),
-                    normal: a.map(|v| v / area),
-                    segment_stiffness: k_bulk * area * area / el.volume,
-                    half_depth: 0.5 * el.volume / area,
-                }
-            })
-            .collect();
-        // The faces in a grid of cells of the largest face's extent plus the gap.
-        let mut cell = self.gap;
-        for f in &faces {
-            for k in 0..4 {
-                cell = cell.max(hex::norm(sub(f.p[k], f.centre)) * 2.0);
-            }
-        }
-        let key = |p: [f64; 3]| p.map(|v| (v / cell).floor() as i64);
-        let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
-        for (i, f) in faces.iter().enumerate() {
-            let mut lo = [f64::INFINITY; 3];
-            let mut hi = [f64::NEG_INFINITY; 3];
-            for q in &f.p {
-                for k in 0..3 {
-                    lo[k] = lo[k].min(q[k] - self.gap);
-                    hi[k] = hi[k].max(q[k] + self.gap);
-                }
-            }
-            let (a, b) = (key(lo), key(hi));
-            for cx in a[0]..=b[0] {
-                for cy in a[1]..=b[1] {
-                    for cz in a[2]..=b[2] {
-                        grid.entry([cx, cy, cz]).or_default().push(i as u32);
-                    }
-                }
-            }
-        }
+        let faces = self.faces.current(fe);
+        let grid = FaceGrid::new(&faces, self.gap);
+        let law = PenaltyLaw {
+            stiffness: self.stiffness,
+            gap: self.gap,
+            friction: self.friction,
+        };
         let mut total = [0.0; 3];
         let mut active = 0;
         let mut energy = 0.0;
+        let mut dissipated = 0.0;
         for i in 0..n {
             if body[i] != self.sph_body {
                 continue;
             }
             let xi = [x[i][0], x[i][1], x[i][2]];
-            let Some(list) = grid.get(&key(xi)) else {
-                continue;
-            };
-            // The nearest face whose plane projection holds the particle.
-            let mut best: Option<(f64, u32)> = None;
-            for &fi in list {
-                let f = &faces[fi as usize];
-                let d = dot(sub(xi, f.centre), f.normal);
-                if d >= self.gap || d <= -f.half_depth {
-                    continue;
-                }
-                let xp: [f64; 3] = std::array::from_fn(|k| xi[k] - d * f.normal[k]);
-                let inside = (0..4).all(|k| {
-                    let e = sub(f.p[(k + 1) % 4], f.p[k]);
-                    dot(cross(e, sub(xp, f.p[k])), f.normal) >= -1e-12 * dot(e, e)
-                });
-                if inside && best.is_none_or(|(bd, _)| d.abs() < bd.abs()) {
-                    best = Some((d, fi));
-                }
-            }
-            let Some((d, fi)) = best else {
+            let Some((d, fi)) = grid.nearest(&faces, xi, |_| false) else {
                 continue;
             };
             let f = &faces[fi as usize];
             let m = mass[i];
-            let k = self.stiffness
-                * f.segment_stiffness.max(if dt.is_finite() && dt > 0.0 {
-                    m / (dt * dt)
-                } else {
-                    0.0
-                });
-            let delta = self.gap - d;
-            let force = k * delta;
-            energy += 0.5 * k * delta * delta;
+            let vi = [v[i][0], v[i][1], v[i][2]];
+            let r = law.pair(f, xi, d, m, vi, &fe.v, &fe.mass, dt);
+            energy += r.spring_energy;
+            dissipated += r.dissipated;
             active += 1;
             for a in 0..3 {
-                acc[i][a] += force * f.normal[a] / m;
+                acc[i][a] += r.force[a] / m;
             }
-            let xp: [f64; 3] = std::array::from_fn(|a| xi[a] - d * f.normal[a]);
-            let w = bilinear_weights(&f.p, xp);
             for (c, &node) in f.nodes.iter().enumerate() {
                 for a in 0..3 {
-                    let fa = w[c] * force * f.normal[a];
+                    let fa = r.w[c] * r.force[a];
                     fe.force[node as usize][a] -= fa;
                     total[a] -= fa;
                 }
@@ -203,62 +133,8 @@ impl SphFeContact {
         self.force_on_fe = total;
         self.active = active;
         self.spring_energy = energy;
-    }
-}
-
-/// The bilinear shape functions of a quadrilateral face (corners in `FACES` order,
-/// natural coordinates (-1,-1), (1,-1), (1,1), (-1,1)) at the point of its surface
-/// nearest `xp`: Gauss-Newton on the bilinear map, clamped to the face.
-fn bilinear_weights(p: &[[f64; 3]; 4], xp: [f64; 3]) -> [f64; 4] {
-    const C: [[f64; 2]; 4] = [[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]];
-    let shape = |s: f64, t: f64| C.map(|c| 0.25 * (1.0 + c[0] * s) * (1.0 + c[1] * t));
-    let (mut s, mut t) = (0.0f64, 0.0f64);
-    for _ in 0..4 {
-        let n = shape(s, t);
-        let mut r = [0.0; 3];
-        let mut ds = [0.0; 3];
-        let mut dt = [0.0; 3];
-        for k in 0..4 {
-            for a in 0..3 {
-                r[a] += n[k] * p[k][a];
-                ds[a] += 0.25 * C[k][0] * (1.0 + C[k][1] * t) * p[k][a];
-                dt[a] += 0.25 * C[k][1] * (1.0 + C[k][0] * s) * p[k][a];
-            }
+        if dt.is_finite() {
+            self.friction_work += dissipated;
         }
-        let r = sub(r, xp);
-        let (a11, a12, a22) = (dot(ds, ds), dot(ds, dt), dot(dt, dt));
-        let (b1, b2) = (-dot(ds, r), -dot(dt, r));
-        let det = a11 * a22 - a12 * a12;
-        if det.abs() < f64::MIN_POSITIVE {
-            break;
-        }
-        s = (s + (a22 * b1 - a12 * b2) / det).clamp(-1.0, 1.0);
-        t = (t + (a11 * b2 - a12 * b1) / det).clamp(-1.0, 1.0);
-    }
-    shape(s, t)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn bilinear_weights_reproduce_the_point_and_sum_to_one() {
-        let p = [
-            [0.0, 0.0, 0.0],
-            [2.0, 0.1, 0.0],
-            [2.2, 1.5, 0.1],
-            [-0.1, 1.2, 0.0],
-        ];
-        let xp = [1.1, 0.7, 0.05];
-        let w = bilinear_weights(&p, xp);
-        assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-14);
-        let back: [f64; 3] = std::array::from_fn(|a| (0..4).map(|k| w[k] * p[k][a]).sum());
-        // In the face's plane the point is reproduced (its normal offset is not).
-        assert!(
-            (back[0] - xp[0]).abs() < 1e-3 && (back[1] - xp[1]).abs() < 1e-3,
-            "{back:?}"
-        );
-        assert!(w.iter().all(|&v| v > 0.0));
     }
 }

@@ -151,10 +151,12 @@ pub fn to_toml(s: &Scenario) -> String {
     for c in &s.contacts {
         w.push_str("\n[[contacts]]\n");
         let name = |i: usize| string(&s.bodies[i].name);
-        line(w, "between", &format!("[{}, {}]", name(c.sph), name(c.fe)));
+        let [a, b] = c.between;
+        line(w, "between", &format!("[{}, {}]", name(a), name(b)));
         line(w, "model", &string("penalty"));
         line(w, "stiffness", &num(c.stiffness));
         line(w, "gap", &num(c.gap));
+        line(w, "friction", &num(c.friction));
     }
 
     for wall in &s.walls {

@@ -181,13 +181,16 @@ pub struct FeHex {
 /// (docs/theory.md section 15.4).
 #[derive(Debug, Clone, PartialEq)]
 pub struct BodyContact {
-    /// The SPH body and the FE body (indices into `Scenario::bodies`).
-    pub sph: usize,
-    pub fe: usize,
+    /// The two bodies (indices into `Scenario::bodies`): the SPH body then the FE body,
+    /// or two FE bodies in the order written.
+    pub between: [usize; 2],
     /// The penalty factor (default 0.1).
     pub stiffness: f64,
-    /// The contact distance, m (default half the SPH body's spacing).
+    /// The contact distance, m (default half the SPH body's spacing; between two FE
+    /// bodies half the smaller element size).
     pub gap: f64,
+    /// The Coulomb friction coefficient (default 0).
+    pub friction: f64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

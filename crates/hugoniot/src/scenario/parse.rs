@@ -1486,9 +1486,9 @@ fn read_discretization(
     }))
 }
 
-/// `[[contacts]]`: `between = [SPH body, FE body]` (either order), `model = "penalty"`,
-/// `stiffness` (default 0.1), `gap` (m, default half the SPH body's spacing), `friction`
-/// (0 only).
+/// `[[contacts]]`: `between = [SPH body, FE body]` (either order) or two FE bodies,
+/// `model = "penalty"`, `stiffness` (default 0.1), `gap` (m, default half the SPH body's
+/// spacing, between FE bodies half the smaller element size), `friction` (>= 0, default 0).
 fn read_body_contact(ctx: &mut Ctx, t: &Tab, bodies: &[Body]) -> R<BodyContact> {
     t.allow(ctx, BODY_CONTACT_KEYS)?;
     let Some(v) = t.get("between") else {
@@ -1516,48 +1516,57 @@ fn read_body_contact(ctx: &mut Ctx, t: &Tab, bodies: &[Body]) -> R<BodyContact> 
             }
         };
     }
-    let fe = |i: usize| matches!(bodies[i].discretization, Discretization::FeHex(_));
-    let (sph, fe_body) = match (fe(idx[0]), fe(idx[1])) {
-        (false, true) => (idx[0], idx[1]),
-        (true, false) => (idx[1], idx[0]),
-        (false, false) => {
-            return Err(t
+    let fe = |i: usize| match &bodies[i].discretization {
+        Discretization::FeHex(f) => Some(f.size),
+        _ => None,
+    };
+    let (between, default_gap) =
+        match (fe(idx[0]), fe(idx[1])) {
+            (None, Some(_)) => (idx, 0.5 * bodies[idx[0]].spacing),
+            (Some(_), None) => ([idx[1], idx[0]], 0.5 * bodies[idx[1]].spacing),
+            (None, None) => return Err(t
                 .bad(
                     ctx,
                     "between",
                     "two SPH bodies: particles of different bodies already interact",
                 )
                 .with_help(
-                    "a contact couples an SPH body with a finite-element (fe_hex) body".into(),
-                ))
-        }
-        (true, true) => {
-            return Err(t.bad(
-                ctx,
-                "between",
-                "contact between two finite-element bodies is not available yet",
-            ))
-        }
-    };
+                    "a contact couples an SPH body with a finite-element (fe_hex) body, or two \
+                     finite-element bodies"
+                        .into(),
+                )),
+            (Some(a), Some(b)) => {
+                if idx[0] == idx[1] {
+                    return Err(t.bad(
+                        ctx,
+                        "between",
+                        format!(
+                            "the same finite-element body \"{}\" twice: a contact is between two \
+                         bodies",
+                            bodies[idx[0]].name
+                        ),
+                    ));
+                }
+                (idx, 0.5 * a.min(b))
+            }
+        };
     t.choice(ctx, "model", &["penalty"])?;
     let stiffness = t
         .positive(ctx, "stiffness", "dimensionless")?
         .unwrap_or(0.1);
-    let gap = t
-        .positive(ctx, "gap", "m")?
-        .unwrap_or(0.5 * bodies[sph].spacing);
+    let gap = t.positive(ctx, "gap", "m")?.unwrap_or(default_gap);
     let friction = t.num(ctx, "friction")?.unwrap_or(0.0);
     t.check(
         ctx,
         "friction",
-        friction == 0.0,
-        "friction between particles and elements is not available yet: set 0",
+        friction >= 0.0 && friction.is_finite(),
+        format!("the Coulomb coefficient must be >= 0, got {friction:?}"),
     )?;
     Ok(BodyContact {
-        sph,
-        fe: fe_body,
+        between,
         stiffness,
         gap,
+        friction,
     })
 }
 

@@ -15,6 +15,11 @@ const WIDTH: f64 = 4e-3;
 /// spacing) above z = 0, moving down at `speed`; with `sides`, symmetry planes on its four
 /// sides (a one-dimensional impact).
 fn water(length: f64, speed: f64, sides: bool) -> Simulation<3> {
+    water_moving(length, [0.0, 0.0, -speed], sides)
+}
+
+/// The slab of `water`, moving at `v`.
+fn water_moving(length: f64, v: [f64; 3], sides: bool) -> Simulation<3> {
     let planes = if sides {
         format!(
             r#"
@@ -51,13 +56,15 @@ material = "water"
 shape = {{ box = {{ min = [0.0, 0.0, 0.0], max = [{w}, {w}, {l}] }} }}
 spacing = {dp}
 lattice_origin = [0.0, 0.0, 0.0]
-velocity = [0.0, 0.0, {v}]
+velocity = [{vx}, {vy}, {vz}]
 {planes}
 "#,
         w = WIDTH,
         l = length,
         dp = DP,
-        v = -speed
+        vx = v[0],
+        vy = v[1],
+        vz = v[2]
     );
     Simulation::<3>::new(&load(&text)).expect("the water")
 }
@@ -294,5 +301,184 @@ normal = [-0.3, 0.0, 1.0]
         pf[1].abs() < 1e-9 * pf[2].abs(),
         "the full model drifts across the plane: {}",
         pf[1]
+    );
+}
+
+/// The total momentum of the particles and the first FE body's nodes, N s.
+fn momentum(sim: &Simulation<3>) -> [f64; 3] {
+    let p = &sim.sph.particles;
+    let fe = &sim.fe[0];
+    std::array::from_fn(|a| {
+        (0..p.len()).map(|i| p.mass[i] * p.v[i][a]).sum::<f64>()
+            + (0..fe.len()).map(|n| fe.mass[n] * fe.v[n][a]).sum::<f64>()
+    })
+}
+
+#[test]
+fn friction_slows_water_sliding_on_a_plate_as_coulomb_predicts() {
+    // Water pushed onto a free plate (10 m/s down) while sliding along it (10 m/s in x):
+    // without friction the water keeps its x momentum; with mu = 0.3 the x impulse the
+    // plate gives it is -mu times the normal impulse where it slides (at most that where
+    // it sticks), the total momentum is conserved to round-off and the friction's work
+    // keeps the energy balance.
+    let run = |mu: f64| {
+        let mut sim = water_moving(2e-3, [10.0, 0.0, -10.0], false);
+        sim.add_fe_body(plate(2e-3, 4));
+        sim.fe_contacts
+            .push(SphFeContact::new(0, 0, 0.1, 0.5 * DP).with_friction(mu));
+        let water = |sim: &Simulation<3>| -> [f64; 3] {
+            let p = &sim.sph.particles;
+            std::array::from_fn(|a| (0..p.len()).map(|i| p.mass[i] * p.v[i][a]).sum())
+        };
+        let (p0, w0) = (momentum(&sim), water(&sim));
+        let e0 = sim.energies().total();
+        let ke0 = sim.energies().kinetic;
+        advance_to(&mut sim, 2e-6);
+        assert!(
+            sim.fe_contacts[0].active > 0,
+            "no particle touched the plate"
+        );
+        let (p1, w1) = (momentum(&sim), water(&sim));
+        let scale = p0[0].abs();
+        for a in 0..3 {
+            assert!(
+                (p1[a] - p0[a]).abs() < 1e-10 * scale,
+                "mu {mu}: momentum {a}: {} -> {} N s",
+                p0[a],
+                p1[a]
+            );
+        }
+        let drift = (sim.energies().total() - e0) / ke0;
+        let dw: [f64; 3] = std::array::from_fn(|a| w1[a] - w0[a]);
+        eprintln!(
+            "mu {mu}: water impulse {dw:?} N s (x / z {:.4}), friction work {:.4e} J, \
+             energy drift {:+.4}%",
+            -dw[0] / dw[2],
+            sim.fe_contacts[0].friction_work,
+            100.0 * drift
+        );
+        (dw, drift, sim.fe_contacts[0].friction_work)
+    };
+    let (dw0, drift0, work0) = run(0.0);
+    assert_eq!(work0, 0.0);
+    assert!(dw0[2] > 0.0, "the plate pushes the water up");
+    assert!(
+        dw0[0].abs() < 1e-3 * dw0[2],
+        "frictionless: the water lost x momentum {}",
+        dw0[0]
+    );
+    let mu = 0.3;
+    let (dw, drift, work) = run(mu);
+    assert!(work > 0.0);
+    let ratio = -dw[0] / dw[2];
+    assert!(
+        ratio > 0.8 * mu && ratio < mu * 1.02,
+        "x impulse / normal impulse {ratio} against mu = {mu}"
+    );
+    assert!(
+        drift.abs() < drift0.abs() + 0.005,
+        "energy drift {drift} with friction against {drift0} without"
+    );
+}
+
+#[test]
+fn two_fe_blocks_collide_head_on_and_bounce() {
+    // Two 4 mm ABS blocks, at +20 and -10 m/s along z, 0.6 mm apart (the contact's gap is
+    // half the 1 mm element: 0.5 mm); the water far away.
+    let text = r#"
+dimension = 3
+[time]
+end = 1.2e-5
+[[bodies]]
+name = "water"
+material = "water"
+shape = { box = { min = [0.02, 0.02, 0.02], max = [0.022, 0.022, 0.022] } }
+spacing = 1.0e-3
+[[bodies]]
+name = "a"
+material = "abs"
+shape = { box = { min = [0.0, 0.0, 0.0], max = [4.0e-3, 4.0e-3, 4.0e-3] } }
+discretization = "fe_hex"
+elements = { size = 1.0e-3 }
+velocity = [0.0, 0.0, 20.0]
+[[bodies]]
+name = "b"
+material = "abs"
+shape = { box = { min = [1.0e-3, 0.5e-3, 4.6e-3], max = [5.0e-3, 4.5e-3, 8.6e-3] } }
+discretization = "fe_hex"
+elements = { size = 1.0e-3 }
+velocity = [0.0, 0.0, -10.0]
+[[contacts]]
+between = ["a", "b"]
+
+"#;
+    let mut sim = Simulation::<3>::new(&load(text)).expect("the scenario");
+    assert_eq!(sim.fe_fe_contacts.len(), 1);
+    assert_eq!(sim.fe_fe_contacts[0].gap, 0.5e-3);
+    let p = |sim: &Simulation<3>, k: usize| -> [f64; 3] {
+        let b = &sim.fe[k];
+        std::array::from_fn(|a| (0..b.len()).map(|n| b.mass[n] * b.v[n][a]).sum())
+    };
+    let (pa0, pb0) = (p(&sim, 0), p(&sim, 1));
+    let mass: f64 = sim.fe[0].mass.iter().sum();
+    let e0 = sim.energies().total();
+    let ke0 = sim.energies().kinetic;
+    // The impulse on a: the trapezoidal rule on the contact force (the two half-kicks).
+    let mut impulse = [0.0; 3];
+    let mut f_old = sim.fe_fe_contacts[0].force_on_first;
+    let mut touched = false;
+    while sim.time < 1.2e-5 * (1.0 - 1e-12) {
+        let dt = sim.dt_stable.min(1.2e-5 - sim.time);
+        sim.advance(dt)
+            .unwrap_or_else(|e| panic!("unstable: {e:?}"));
+        let f = sim.fe_fe_contacts[0].force_on_first;
+        for a in 0..3 {
+            impulse[a] += 0.5 * dt * (f_old[a] + f[a]);
+        }
+        f_old = f;
+        touched |= sim.fe_fe_contacts[0].active > 0;
+    }
+    assert!(touched, "the blocks never met");
+    assert_eq!(
+        sim.fe_fe_contacts[0].active, 0,
+        "still in contact at the end"
+    );
+    let (pa1, pb1) = (p(&sim, 0), p(&sim, 1));
+    let scale = pa0[2].abs();
+    for a in 0..3 {
+        assert!(
+            (pa1[a] + pb1[a] - pa0[a] - pb0[a]).abs() < 1e-10 * scale,
+            "momentum {a}: {} -> {} N s",
+            pa0[a] + pb0[a],
+            pa1[a] + pb1[a]
+        );
+        assert!(
+            (impulse[a] - (pa1[a] - pa0[a])).abs() < 1e-9 * scale,
+            "impulse {a}: {} N s against a's change of momentum {} N s",
+            impulse[a],
+            pa1[a] - pa0[a]
+        );
+    }
+    // They bounce: the relative velocity of their centres of mass turns round.
+    let closing0 = (pa0[2] - pb0[2]) / mass;
+    let closing1 = (pa1[2] - pb1[2]) / mass;
+    let drift = (sim.energies().total() - e0) / ke0;
+    eprintln!(
+        "FE-FE: closing speed {closing0:.3} -> {closing1:.3} m/s, impulse {:.4e} N s, \
+         energy drift {:+.4}%",
+        impulse[2],
+        100.0 * drift
+    );
+    assert!(
+        closing1 < -0.3 * closing0,
+        "no bounce: closing at {closing0} then {closing1} m/s"
+    );
+    // Known open issue: the two-pass penalty gains energy here (+10.9% of the initial
+    // kinetic energy at s = 0.1, more with softer springs), where an FE block on a rigid
+    // wall keeps it to 0.02%; this bound only catches it getting worse.
+    assert!(
+        drift.abs() < 0.15,
+        "energy balance off by {:.3}% of the initial kinetic energy",
+        100.0 * drift
     );
 }

@@ -46,9 +46,10 @@ fn fe_keys_parse_and_echo() {
     let loaded = scenario::parse(DROP, None).unwrap();
     let sc = &loaded.scenario;
     assert_eq!(sc.contacts.len(), 1);
-    assert_eq!((sc.contacts[0].sph, sc.contacts[0].fe), (0, 1));
+    assert_eq!(sc.contacts[0].between, [0, 1]);
     assert_eq!(sc.contacts[0].gap, 2.5e-4);
     assert_eq!(sc.contacts[0].stiffness, 0.1);
+    assert_eq!(sc.contacts[0].friction, 0.0);
     let echo = hugoniot::scenario::to_toml(sc);
     assert!(echo.contains("discretization = \"fe_hex\""), "{echo}");
     assert!(echo.contains("[[contacts]]"), "{echo}");
@@ -56,6 +57,43 @@ fn fe_keys_parse_and_echo() {
     let again = scenario::parse(&echo, None).unwrap();
     assert_eq!(again.scenario.bodies, sc.bodies);
     assert_eq!(again.scenario.contacts, sc.contacts);
+}
+
+#[test]
+fn contacts_between_two_fe_bodies_and_with_friction_parse_and_echo() {
+    // A second plate under the first; the SPH contact in the reverse order, with friction.
+    let text = DROP.replace(
+        "[[contacts]]\nbetween = [\"water\", \"plate\"]\n",
+        r#"[[bodies]]
+name = "base"
+material = "abs"
+shape = { box = { min = [-1.0e-3, -1.0e-3, -3.0e-3], max = [3.0e-3, 3.0e-3, -1.0e-3] } }
+discretization = "fe_hex"
+elements = { size = 1.0e-3 }
+
+[[contacts]]
+between = ["plate", "water"]
+friction = 0.3
+
+[[contacts]]
+between = ["plate", "base"]
+"#,
+    );
+    let loaded = scenario::parse(&text, None).unwrap();
+    let sc = &loaded.scenario;
+    assert_eq!(sc.contacts.len(), 2);
+    assert_eq!(sc.contacts[0].between, [0, 1]);
+    assert_eq!(sc.contacts[0].friction, 0.3);
+    assert_eq!(sc.contacts[1].between, [1, 2]);
+    // Half the smaller element size.
+    assert_eq!(sc.contacts[1].gap, 2.5e-4);
+    let again = scenario::parse(&hugoniot::scenario::to_toml(sc), None).unwrap();
+    assert_eq!(again.scenario.contacts, sc.contacts);
+    let sim = hugoniot::simulation::Simulation::<3>::new(&loaded).unwrap();
+    assert_eq!(sim.fe_contacts.len(), 1);
+    assert_eq!(sim.fe_contacts[0].friction, 0.3);
+    assert_eq!(sim.fe_fe_contacts.len(), 1);
+    assert_eq!(sim.fe_fe_contacts[0].bodies, [0, 1]);
 }
 
 #[test]
@@ -71,6 +109,20 @@ fn fe_errors_name_their_key() {
         "between = [\"water\", \"water\"]",
     ));
     assert!(e.to_string().contains("two SPH bodies"), "{e}");
+    let e = err(&with(
+        "between = [\"water\", \"plate\"]",
+        "between = [\"plate\", \"plate\"]",
+    ));
+    assert_eq!(e.key, "contacts[0].between", "{e}");
+    assert!(
+        e.to_string().contains("the same finite-element body"),
+        "{e}"
+    );
+    let e = err(&with(
+        "between = [\"water\", \"plate\"]",
+        "between = [\"water\", \"plate\"]\nfriction = -0.1",
+    ));
+    assert_eq!(e.key, "contacts[0].friction", "{e}");
     let e = err(&with("material = \"abs\"", "material = \"water\""));
     assert_eq!(e.key, "bodies[1].material", "{e}");
     assert!(e.to_string().contains("no strength"), "{e}");
