@@ -308,7 +308,8 @@ mod tests {
             gap: 0.1,
             friction: 0.5,
         };
-        // Sliding fast: |F_t| = mu F_n, against the slip.
+        // (dt = 1 s: the segment stiffness 100 N/m is above m / dt^2.) Sliding fast:
+        // |F_t| = mu F_n, against the slip.
         let r = law.pair(
             &face,
             [0.5, 0.5, 0.05],
@@ -317,7 +318,7 @@ mod tests {
             [10.0, 0.0, 0.0],
             &fv,
             &fm,
-            1e-3,
+            1.0,
         );
         let fn_ = r.force[2];
         assert!((fn_ - 100.0 * 0.05).abs() < 1e-9, "{fn_}");
@@ -333,9 +334,9 @@ mod tests {
             [1e-4, 0.0, 0.0],
             &fv,
             &fm,
-            1e-3,
+            1.0,
         );
-        assert!((r.force[0] + 1e-4 / 1e-3).abs() < 1e-12, "{:?}", r.force);
+        assert!((r.force[0] + 1e-4 / 1.0).abs() < 1e-12, "{:?}", r.force);
         assert!(
             (r.dissipated - 0.5 * 1e-8).abs() < 1e-20,
             "{}",
