@@ -128,16 +128,14 @@ impl<const D: usize> Simulation<D> {
                 c.vec(&mut w.force_prev);
             }
             for k in &mut self.fe_contacts {
-                c.val(&mut k.force_on_fe);
-                c.usize(&mut k.active);
-                c.val(&mut k.spring_energy);
-                c.val(&mut k.friction_work);
+                k.transfer(c);
             }
             for k in &mut self.fe_fe_contacts {
                 c.val(&mut k.force_on_first);
                 c.usize(&mut k.active);
                 c.val(&mut k.spring_energy);
                 c.val(&mut k.friction_work);
+                c.val(&mut k.spring_time);
             }
         }
     }

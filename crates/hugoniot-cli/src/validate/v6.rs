@@ -19,7 +19,8 @@ use hugoniot::run::RunSummary;
 use std::path::Path;
 
 /// One V6 case: the example, its speed (m/s) and seed 002's figures (largest wall pressure,
-/// Pa; largest von Mises stress, Pa).
+/// Pa; largest von Mises stress, Pa), as its Table 2 gives them: 1.24e8 Pa and 246 MPa at
+/// 100 m/s, 1.725e7 Pa and 50.2 MPa spinning at 25 m/s, 1.96e7 Pa and 40.57 MPa at 25 m/s.
 struct Case {
     example: &'static str,
     label: &'static str,
@@ -33,8 +34,8 @@ const CASES: [Case; 3] = [
         example: "capsule_25",
         label: "25 m/s",
         speed: 25.0,
-        seed_wall: 1.24e8,
-        seed_von_mises: 246e6,
+        seed_wall: 1.96e7,
+        seed_von_mises: 40.57e6,
     },
     Case {
         example: "capsule_25_spin",
@@ -47,8 +48,8 @@ const CASES: [Case; 3] = [
         example: "capsule_100",
         label: "100 m/s",
         speed: 100.0,
-        seed_wall: 1.96e7,
-        seed_von_mises: 40.57e6,
+        seed_wall: 1.24e8,
+        seed_von_mises: 246e6,
     },
 ];
 
@@ -243,8 +244,18 @@ pub fn v6(set: Settings, dir: &Path, rows: &mut Vec<Row>) -> Result<()> {
         let d = dir.join("capsule_25_full_model");
         let full = run_case(&reduced("capsule_25", REDUCED_END, true)?, &d, set)?;
         for (k, what, unit, scale) in [
-            ("wall.wall.impulse_normal", "normal wall impulse", "N s", 1.0),
-            ("wall.wall.peak_pressure", "largest wall pressure", "MPa", 1e-6),
+            (
+                "wall.wall.impulse_normal",
+                "normal wall impulse",
+                "N s",
+                1.0,
+            ),
+            (
+                "wall.wall.peak_pressure",
+                "largest wall pressure",
+                "MPa",
+                1e-6,
+            ),
             (
                 "fe.capsule.max_von_mises",
                 "largest von Mises stress",

@@ -151,6 +151,13 @@ pub(crate) struct PenaltyLaw {
     pub stiffness: f64,
     pub gap: f64,
     pub friction: f64,
+    /// The time t of the mass-scaled stiffness m / t^2, s: the contact's first step, kept
+    /// for the run (infinite before it), so that k does not change with the step and the
+    /// springs' energy is a potential.
+    pub spring_time: f64,
+    /// Scale the stiffness on the pair's reduced mass (SPH particles, which can outweigh
+    /// the face's nodes several times) or on the secondary point's own mass (FE nodes).
+    pub reduced_mass: bool,
 }
 
 /// What one secondary point against one face gives.
@@ -170,7 +177,8 @@ impl PenaltyLaw {
     /// face `f` (its nodes' velocities and masses in `fv`, `fm`), with the step `dt`
     /// (infinite before the first: then no friction).
     ///
-    /// Normal: k (g - d) n, k = s max(K A^2 / V, m / dt^2). Tangential: the slip
+    /// Normal: k (g - d) n, k = s max(K A^2 / V, m_c / t^2), m_c the reduced mass of the
+    /// point and the face at its centre, t the law's `spring_time`. Tangential: the slip
     /// v_t = (v - sum w_c v_c) minus its normal part meets F_t = -min(mu |F_n|, m_r |v_t| /
     /// dt) v_t / |v_t|, m_r the reduced mass of the point and the face at the projection
     /// (1 / m_r = 1 / m + sum w_c^2 / m_c): the cap is the force that stops the slip in one
@@ -192,17 +200,38 @@ impl PenaltyLaw {
         let xp: [f64; 3] = std::array::from_fn(|a| xi[a] - d * f.normal[a]);
         let w = bilinear_weights(&f.p, xp);
         // The pair's reduced mass: the secondary node's and the face's at the projection
-        // point (a force there moves the face as a mass 1 / sum_c w_c^2 / m_c would).
+        // point (a force there moves the face as a mass 1 / sum_c w_c^2 / m_c would), for
+        // the friction's cap; the stiffness takes it at the face's centre (w_c = 1/4), so
+        // that k is the same wherever on the face the point is (a spring whose k changed
+        // as the point slid would not conserve energy). At a corner the face is 4 times
+        // lighter than at its centre: k t^2 / m_r <= 4 s, within the step's stability.
         let mut inv_mr = 1.0 / m;
+        let mut inv_centre = 1.0 / m;
         for (c, &node) in f.nodes.iter().enumerate() {
             let n = node as usize;
             if fm[n] > 0.0 {
                 inv_mr += w[c] * w[c] / fm[n];
+                inv_centre += 1.0 / (16.0 * fm[n]);
             }
         }
-        let k = self.stiffness
-            * f.segment_stiffness
-                .max(if stepping { 1.0 / (inv_mr * dt * dt) } else { 0.0 });
+        let t = self.spring_time;
+        let m_k = if self.reduced_mass {
+            1.0 / inv_centre
+        } else {
+            m
+        };
+        let mut k = self.stiffness
+            * f.segment_stiffness.max(if t.is_finite() && t > 0.0 {
+                m_k / (t * t)
+            } else {
+                0.0
+            });
+        // The stability cap: a crushed element's K A^2 / V grows without bound as its
+        // volume goes, and a spring with k dt^2 / m_r > 4 is unstable in the explicit
+        // step; k <= m_r / (2 dt^2) keeps the pair's oscillation at omega dt <= 0.71.
+        if stepping {
+            k = k.min(0.5 / (inv_mr * dt * dt));
+        }
         let delta = self.gap - d;
         let fn_ = k * delta;
         let mut force = f.normal.map(|n| fn_ * n);
@@ -312,6 +341,8 @@ mod tests {
             stiffness: 1.0,
             gap: 0.1,
             friction: 0.5,
+            spring_time: 1.0,
+            reduced_mass: true,
         };
         // (dt = 1 s: the segment stiffness 100 N/m is above m / dt^2.) Sliding fast:
         // |F_t| = mu F_n, against the slip.

@@ -28,6 +28,9 @@ pub struct FeFeContact {
     pub spring_energy: f64,
     /// The work friction dissipated since t = 0, J.
     pub friction_work: f64,
+    /// The time of the springs' mass-scaled stiffness: the first step, s (infinite
+    /// before it).
+    pub spring_time: f64,
 }
 
 impl FeFeContact {
@@ -43,6 +46,7 @@ impl FeFeContact {
             active: 0,
             spring_energy: 0.0,
             friction_work: 0.0,
+            spring_time: f64::INFINITY,
         }
     }
 
@@ -58,10 +62,15 @@ impl FeFeContact {
             let (lo, hi) = fe.split_at_mut(i);
             (&mut hi[0], &mut lo[j])
         };
+        if !self.spring_time.is_finite() && dt.is_finite() && dt > 0.0 {
+            self.spring_time = dt;
+        }
         let law = PenaltyLaw {
             stiffness: self.stiffness,
             gap: self.gap,
             friction: self.friction,
+            spring_time: self.spring_time,
+            reduced_mass: false,
         };
         let fa = self.faces[0].current(a);
         let fb = self.faces[1].current(b);

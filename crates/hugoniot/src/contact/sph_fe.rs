@@ -32,6 +32,10 @@
 //! `friction_work`.
 
 use super::fe_faces::{ExteriorFaces, FaceGrid, PenaltyLaw};
+
+/// The deepest a particle entering contact is taken to be, as a fraction of the gap: what
+/// is beyond it is an initial penetration, not pushed back.
+const ENTRY_DEPTH: f64 = 0.25;
 use crate::fe::FeBody;
 
 /// One `[[contacts]]` entry between an SPH body and an FE body.
@@ -57,6 +61,16 @@ pub struct SphFeContact {
     pub spring_energy: f64,
     /// The work friction dissipated since t = 0, J.
     pub friction_work: f64,
+    /// The time of the springs' mass-scaled stiffness: the first step, s (infinite
+    /// before it).
+    pub spring_time: f64,
+    /// Per particle: the penetration found when faces appeared under it (an element
+    /// eroded), which the spring does not push back, m, and its penetration at the last
+    /// evaluation, m.
+    pub offset: Vec<f64>,
+    pub last: Vec<f64>,
+    /// The FE body's eroded elements at the last evaluation (`u64::MAX` before the first).
+    pub failed_seen: u64,
 }
 
 impl SphFeContact {
@@ -72,7 +86,23 @@ impl SphFeContact {
             active: 0,
             spring_energy: 0.0,
             friction_work: 0.0,
+            spring_time: f64::INFINITY,
+            offset: Vec::new(),
+            last: Vec::new(),
+            failed_seen: u64::MAX,
         }
+    }
+
+    /// Write or read the evolving state (checkpoints).
+    pub fn transfer(&mut self, c: &mut impl crate::checkpoint::Codec) {
+        c.val(&mut self.force_on_fe);
+        c.usize(&mut self.active);
+        c.val(&mut self.spring_energy);
+        c.val(&mut self.friction_work);
+        c.val(&mut self.spring_time);
+        c.vec(&mut self.offset);
+        c.vec(&mut self.last);
+        c.val(&mut self.failed_seen);
     }
 
     /// With Coulomb friction of coefficient `mu`.
@@ -100,11 +130,25 @@ impl SphFeContact {
         assert!(D == 3, "SPH-FE contact is three-dimensional");
         let faces = self.faces.current(fe);
         let grid = FaceGrid::new(&faces, self.gap);
+        if !self.spring_time.is_finite() && dt.is_finite() && dt > 0.0 {
+            self.spring_time = dt;
+        }
         let law = PenaltyLaw {
             stiffness: self.stiffness,
             gap: self.gap,
             friction: self.friction,
+            spring_time: self.spring_time,
+            reduced_mass: true,
         };
+        // Faces that appeared (an element eroded) can find particles already deep in
+        // their gap: that penetration is not pushed back (it would give the particle the
+        // energy of a spring it never compressed), only what the particle adds to it, as
+        // LS-DYNA's contacts treat initial penetrations (IGNORE = 1).
+        let failed = fe.failed() as u64;
+        let new_faces = self.failed_seen != u64::MAX && failed != self.failed_seen;
+        self.failed_seen = failed;
+        self.offset.resize(n, 0.0);
+        self.last.resize(n, 0.0);
         let mut total = [0.0; 3];
         let mut active = 0;
         let mut energy = 0.0;
@@ -115,8 +159,26 @@ impl SphFeContact {
             }
             let xi = [x[i][0], x[i][1], x[i][2]];
             let Some((d, fi)) = grid.nearest(&faces, xi, |_| false) else {
+                self.offset[i] = 0.0;
+                self.last[i] = 0.0;
                 continue;
             };
+            let delta = self.gap - d;
+            if self.last[i] <= 0.0 {
+                // Entering contact: a particle that arrives from in front crosses the gap's
+                // edge within a step (a fraction of a millimetre at these speeds); one
+                // found deeper came round an edge or through a hole behind the face.
+                self.offset[i] = (delta - ENTRY_DEPTH * self.gap).max(0.0);
+            } else if new_faces && delta > self.last[i] {
+                self.offset[i] = self.offset[i].max(delta - self.last[i]);
+            }
+            self.last[i] = delta;
+            if delta <= self.offset[i] {
+                // Out of the pushed-back depth: the offset follows the particle out.
+                self.offset[i] = delta.max(0.0);
+                continue;
+            }
+            let d = d + self.offset[i];
             let f = &faces[fi as usize];
             let m = mass[i];
             let vi = [v[i][0], v[i][1], v[i][2]];

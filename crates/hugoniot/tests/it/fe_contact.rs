@@ -385,10 +385,14 @@ fn friction_slows_water_sliding_on_a_plate_as_coulomb_predicts() {
 fn two_fe_blocks_collide_head_on_and_bounce() {
     // Two 4 mm ABS blocks, at +20 and -10 m/s along z, 0.6 mm apart (the contact's gap is
     // half the 1 mm element: 0.5 mm); the water far away.
+    // (The step at a third of the elements' critical one: the mass-scaled springs,
+    // m / dt^2, are 9 times softer at the default 0.9, the blocks are still in contact at
+    // 12 us and the balance is off by 72%: the open issue below.)
     let text = r#"
 dimension = 3
 [time]
 end = 1.2e-5
+element_cfl = 0.3
 [[bodies]]
 name = "water"
 material = "water"

@@ -7,6 +7,7 @@ mod common;
 
 mod allocation;
 mod docs_keys;
+mod fe_capsule;
 mod fe_contact;
 mod fe_element;
 mod fe_meshes;
