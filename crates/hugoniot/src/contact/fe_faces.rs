@@ -39,6 +39,13 @@ impl Default for ExteriorFaces {
 }
 
 impl ExteriorFaces {
+    /// A name of face `fi` of the last `current` that stays the same while the face is
+    /// there: its element and local face.
+    pub fn key(&self, fi: u32) -> u32 {
+        let (e, f) = self.faces[fi as usize];
+        e * 8 + f as u32
+    }
+
     /// The faces of the elements still there, at the body's current positions.
     pub fn current(&mut self, fe: &FeBody) -> Vec<Face> {
         let failed = fe.failed();
@@ -344,7 +351,8 @@ mod tests {
             spring_time: 1.0,
             reduced_mass: true,
         };
-        // (dt = 1 s: the segment stiffness 100 N/m is above m / dt^2.) Sliding fast:
+        // (t = 1 s: the segment stiffness 100 N/m is above m / t^2; the step dt = 0.05 s
+        // keeps k dt^2 / m = 0.25 under the stability cap.) Sliding fast:
         // |F_t| = mu F_n, against the slip.
         let r = law.pair(
             &face,
@@ -354,7 +362,7 @@ mod tests {
             [10.0, 0.0, 0.0],
             &fv,
             &fm,
-            1.0,
+            0.05,
         );
         let fn_ = r.force[2];
         assert!((fn_ - 100.0 * 0.05).abs() < 1e-9, "{fn_}");
@@ -370,9 +378,9 @@ mod tests {
             [1e-4, 0.0, 0.0],
             &fv,
             &fm,
-            1.0,
+            0.05,
         );
-        assert!((r.force[0] + 1e-4 / 1.0).abs() < 1e-12, "{:?}", r.force);
+        assert!((r.force[0] + 1e-4 / 0.05).abs() < 1e-12, "{:?}", r.force);
         assert!(
             (r.dissipated - 0.5 * 1e-8).abs() < 1e-20,
             "{}",

@@ -69,6 +69,8 @@ pub struct SphFeContact {
     /// evaluation, m.
     pub offset: Vec<f64>,
     pub last: Vec<f64>,
+    /// The face (`ExteriorFaces::key`) each particle pressed on at the last evaluation.
+    pub face: Vec<u32>,
     /// The FE body's eroded elements at the last evaluation (`u64::MAX` before the first).
     pub failed_seen: u64,
 }
@@ -89,6 +91,7 @@ impl SphFeContact {
             spring_time: f64::INFINITY,
             offset: Vec::new(),
             last: Vec::new(),
+            face: Vec::new(),
             failed_seen: u64::MAX,
         }
     }
@@ -102,6 +105,7 @@ impl SphFeContact {
         c.val(&mut self.spring_time);
         c.vec(&mut self.offset);
         c.vec(&mut self.last);
+        c.vec(&mut self.face);
         c.val(&mut self.failed_seen);
     }
 
@@ -149,6 +153,7 @@ impl SphFeContact {
         self.failed_seen = failed;
         self.offset.resize(n, 0.0);
         self.last.resize(n, 0.0);
+        self.face.resize(n, u32::MAX);
         let mut total = [0.0; 3];
         let mut active = 0;
         let mut energy = 0.0;
@@ -161,17 +166,25 @@ impl SphFeContact {
             let Some((d, fi)) = grid.nearest(&faces, xi, |_| false) else {
                 self.offset[i] = 0.0;
                 self.last[i] = 0.0;
+                self.face[i] = u32::MAX;
                 continue;
             };
             let delta = self.gap - d;
+            let key = self.faces.key(fi);
             if self.last[i] <= 0.0 {
                 // Entering contact: a particle that arrives from in front crosses the gap's
                 // edge within a step (a fraction of a millimetre at these speeds); one
                 // found deeper came round an edge or through a hole behind the face.
                 self.offset[i] = (delta - ENTRY_DEPTH * self.gap).max(0.0);
-            } else if new_faces && delta > self.last[i] {
-                self.offset[i] = self.offset[i].max(delta - self.last[i]);
+            } else if new_faces && key != self.face[i] {
+                // Under faces an erosion exposed: the spring keeps the compression it
+                // had, the jump in depth is not pushed back. (Not on every change of face:
+                // a particle sliding over a faceted surface would ratchet its offset up
+                // and sink through.)
+                let pressed = (self.last[i] - self.offset[i]).max(0.0);
+                self.offset[i] = (delta - pressed).max(0.0);
             }
+            self.face[i] = key;
             self.last[i] = delta;
             if delta <= self.offset[i] {
                 // Out of the pushed-back depth: the offset follows the particle out.

@@ -233,6 +233,8 @@ pub struct FeBody {
     /// how many have been eroded so (they count among the failed elements too).
     pub erode_inverted: bool,
     pub inverted: usize,
+    /// The first element to erode: (time s, element, its centre then m).
+    pub first_failure: Option<(f64, usize, [f64; 3])>,
     /// For node n, its (element, local node) pairs: `adjacency[start[n]..start[n + 1]]`.
     adjacency: Vec<(u32, u8)>,
     start: Vec<u32>,
@@ -316,6 +318,7 @@ impl FeBody {
             peak_von_mises: Peak::default(),
             erode_inverted: false,
             inverted: 0,
+            first_failure: None,
             mesh,
             adjacency,
             start: count,
@@ -441,6 +444,12 @@ impl FeBody {
             }
         }
         self.hourglass_energy += self.elements.iter().map(|e| e.hourglass_work).sum::<f64>();
+        if self.first_failure.is_none() {
+            // (The lowest-numbered of the step's, for any thread count.)
+            if let Some(k) = self.elements.iter().position(|e| e.failed_at == time) {
+                self.first_failure = Some((time, k, self.element_centre(k)));
+            }
+        }
         for (k, el) in self.elements.iter().enumerate() {
             let s = el.von_mises();
             if el.alive() && s > self.peak_von_mises.value {
@@ -510,6 +519,13 @@ impl FeBody {
         c.val(&mut self.peak_von_mises.time);
         c.usize(&mut self.peak_von_mises.element);
         c.usize(&mut self.inverted);
+        let mut has = self.first_failure.is_some() as u8;
+        c.val(&mut has);
+        let (mut t, mut k, mut x) = self.first_failure.unwrap_or((0.0, 0, [0.0; 3]));
+        c.val(&mut t);
+        c.usize(&mut k);
+        c.val(&mut x);
+        self.first_failure = (has != 0).then_some((t, k, x));
     }
 
     /// The centre of element `k` (the mean of its nodes), m.

@@ -111,13 +111,9 @@ pub(super) fn finish<const D: usize>(
                 metrics.insert(key(&format!("max_von_mises_{axis}")), centre[a]);
             }
         }
-        let first = (0..b.elements.len())
-            .filter(|&k| !b.elements[k].alive())
-            .min_by(|&i, &j| b.elements[i].failed_at.total_cmp(&b.elements[j].failed_at));
-        if let Some(k) = first {
-            metrics.insert(key("first_failure_time"), b.elements[k].failed_at);
+        if let Some((t, k, centre)) = b.first_failure {
+            metrics.insert(key("first_failure_time"), t);
             metrics.insert(key("first_failure_element"), k as f64);
-            let centre = b.element_centre(k);
             for (a, axis) in ["x", "y", "z"].iter().enumerate() {
                 metrics.insert(key(&format!("first_failure_{axis}")), centre[a]);
             }

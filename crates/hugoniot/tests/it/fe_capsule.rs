@@ -10,7 +10,7 @@ const R: f64 = 0.05;
 const WALL: f64 = 4.0e-3;
 const ZC: f64 = 0.053;
 
-/// The capsule (an octant with `planes` = 3, a quarter standing on a wall with 2), moving
+/// The capsule (an octant with `planes` = 3, a quarter with 2, whole with 0; on a wall unless an octant), moving
 /// down at `speed`, to `end`. The water fills a sphere 4 mm inside the shell's inner
 /// surface (seed 002's gap), at 4 mm; the shell is two layers of 2 mm; `failure` is the
 /// ABS's failure table.
@@ -99,13 +99,14 @@ fn a_filled_shell_at_rest_stays_at_rest() {
     assert!(v_max < 1.0e-6, "something moves at {v_max} m/s");
 }
 
-/// The capsule (a quarter, the shell without failure so that it stays intact) hits the
-/// wall at 10 m/s; after the water has slammed into the flattened shell and rebounded
-/// (3 ms), every particle is still inside: the nearest exterior face of the shell (those on
-/// the symmetry planes left out) is an inner face, and the particle is on its inner side.
+/// The capsule (the whole of it: a quarter model's cut of the cubed sphere leaves faces off
+/// the symmetry planes near the poles, docs/validation.md V6; the shell without failure
+/// so that it stays intact) hits the wall at 10 m/s; after the water has slammed into the flattened shell and rebounded
+/// (3 ms), every particle is still inside: the nearest exterior face of the shell is an
+/// inner face, and the particle is on its inner side.
 #[test]
 fn no_particle_crosses_an_intact_shell() {
-    let mut sim = capsule(10.0, 2, r#"{ model = "none" }"#);
+    let mut sim = capsule(10.0, 0, r#"{ model = "none" }"#);
     let mut active = 0usize;
     advance_to(&mut sim, 3.0e-3, |s| {
         active = active.max(s.fe_contacts[0].active)
@@ -130,10 +131,6 @@ fn no_particle_crosses_an_intact_shell() {
             let a = hex::face_area_vector(p);
             let n = a.map(|v| v / hex::norm(a));
             let fc: [f64; 3] = std::array::from_fn(|k| p.iter().map(|q| q[k]).sum::<f64>() / 4.0);
-            // Faces on the planes x = 0 or y = 0 are cuts, not surfaces.
-            if fc[0].abs() < 1e-9 || fc[1].abs() < 1e-9 {
-                return None;
-            }
             let inner = hex::dot(n, hex::sub(fc, centre)) < 0.0;
             Some((fc, n, inner))
         })
@@ -150,6 +147,17 @@ fn no_particle_crosses_an_intact_shell() {
             .unwrap();
         if !*inner || hex::dot(hex::sub(*x, *fc), *n) < 0.0 {
             crossed += 1;
+            if crossed < 6 {
+                eprintln!(
+                    "crossed: x {:?}, r {:.4}, face {:?} n {:?} inner {} d {:.5}",
+                    x,
+                    hex::norm(hex::sub(*x, centre)),
+                    fc,
+                    n,
+                    inner,
+                    hex::dot(hex::sub(*x, *fc), *n)
+                );
+            }
         }
     }
     assert_eq!(
