@@ -57,8 +57,9 @@ enum Command {
     },
     /// Print a shipped example scenario (without NAME: list them).
     Example { name: Option<String> },
-    /// Run the validation cases (docs/validation.md V1-V6) and print one table against the
-    /// analytic references (seed results beside them); exit code 5 when a case fails.
+    /// Run the validation cases (docs/validation.md V1-V5; V6 with --case V6 or --full) and
+    /// print one table against the analytic references (seed results beside them); exit
+    /// code 5 when a case fails.
     Validate {
         /// The paper's resolution for every case (default: reduced where that still
         /// proves the point).

@@ -232,7 +232,10 @@ impl<const D: usize> Simulation<D> {
             &sph.rates.acc_wall_av,
             &mut sph.rates.acc,
         );
-        self.stage_times.pass2 += clock.lap();
+        let fe = !self.fe.is_empty();
+        if fe {
+            self.stage_times.pass2 += clock.lap();
+        }
         // The FE bodies' element update over the step (their nodes drifted with the
         // particles), then the contact between particles and faces.
         if self.step_dt > 0.0 {
@@ -243,7 +246,9 @@ impl<const D: usize> Simulation<D> {
                 }
             }
         }
-        self.stage_times.fe_elements += clock.lap();
+        if fe {
+            self.stage_times.fe_elements += clock.lap();
+        }
         for c in &mut self.fe_contacts {
             let p = &sph.particles;
             // The half-step velocities within a step (the FE nodes' are), else the state's.
@@ -276,7 +281,9 @@ impl<const D: usize> Simulation<D> {
                 );
             }
         }
-        self.stage_times.fe_contact += clock.lap();
+        if fe {
+            self.stage_times.fe_contact += clock.lap();
+        }
         sph.finish_evaluation(n);
         self.stage_times.pass2 += clock.lap();
     }

@@ -70,19 +70,23 @@ impl StageTimes {
 
     /// `{ name: seconds }` in the order of `NAMES`.
     pub fn to_json(&self) -> serde_json::Value {
-        Self::json_map(&self.seconds())
+        self.json_map(&self.seconds())
     }
 
     /// `{ name: share }` in the order of `NAMES`.
     pub fn shares_json(&self) -> serde_json::Value {
-        Self::json_map(&self.shares())
+        self.json_map(&self.shares())
     }
 
-    fn json_map(values: &[f64; STAGES]) -> serde_json::Value {
+    /// (The finite-element stages only where they timed something: a run of particles
+    /// reports the stages it always did.)
+    fn json_map(&self, values: &[f64; STAGES]) -> serde_json::Value {
+        let fe = self.fe_elements > 0.0 || self.fe_contact > 0.0;
         serde_json::Value::Object(
             Self::NAMES
                 .iter()
                 .zip(values)
+                .filter(|(k, _)| fe || !k.starts_with("fe_"))
                 .map(|(k, v)| (k.to_string(), serde_json::json!(v)))
                 .collect(),
         )
