@@ -125,14 +125,14 @@ fn no_particle_crosses_an_intact_shell() {
         .mesh
         .exterior_faces(&alive)
         .into_iter()
-        .filter_map(|(e, f)| {
+        .map(|(e, f)| {
             let c = b.mesh.elements[e as usize];
             let p: [[f64; 3]; 4] = FACES[f as usize].map(|l| b.x[c[l] as usize]);
             let a = hex::face_area_vector(p);
             let n = a.map(|v| v / hex::norm(a));
             let fc: [f64; 3] = std::array::from_fn(|k| p.iter().map(|q| q[k]).sum::<f64>() / 4.0);
             let inner = hex::dot(n, hex::sub(fc, centre)) < 0.0;
-            Some((fc, n, inner))
+            (fc, n, inner)
         })
         .collect();
     let mut crossed = 0;
