@@ -56,6 +56,27 @@ impl Series {
 }
 
 const FONT: &str = "sans-serif";
+
+/// Equal scales on x and y for a map with a colour bar (the plot area of `WIDTH` x `HEIGHT`
+/// less its margins, label areas and bar): the shorter range widened about its middle to
+/// the area's aspect ratio. Returns the area's width, pixels.
+fn equal_scales(x0: &mut f64, x1: &mut f64, y0: &mut f64, y1: &mut f64) -> f64 {
+    let (pw, ph) = (
+        (WIDTH - 190 - 20 - 100) as f64,
+        (HEIGHT - 60 - 60 - 20) as f64,
+    );
+    let (w, h) = (*x1 - *x0, *y1 - *y0);
+    if w / h > pw / ph {
+        let grow = 0.5 * (w * ph / pw - h);
+        *y0 -= grow;
+        *y1 += grow;
+    } else {
+        let grow = 0.5 * (h * pw / ph - w);
+        *x0 -= grow;
+        *x1 += grow;
+    }
+    pw
+}
 static FONT_ONCE: Once = Once::new();
 static DEJAVU_SANS: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 
@@ -481,20 +502,7 @@ pub fn particle_map(
     // Equal scales on x and y: widen the shorter range to the plot area's aspect ratio.
     let (mut x0, mut x1) = padded_range(data.iter().map(|d| d.0[0] * 1e3), 0.03);
     let (mut y0, mut y1) = padded_range(data.iter().map(|d| d.0[1] * 1e3), 0.03);
-    let (pw, ph) = (
-        (WIDTH - 190 - 20 - 100) as f64,
-        (HEIGHT - 60 - 60 - 20) as f64,
-    );
-    let (w, h) = (x1 - x0, y1 - y0);
-    if w / h > pw / ph {
-        let grow = 0.5 * (w * ph / pw - h);
-        y0 -= grow;
-        y1 += grow;
-    } else {
-        let grow = 0.5 * (h * pw / ph - w);
-        x0 -= grow;
-        x1 += grow;
-    }
+    let pw = equal_scales(&mut x0, &mut x1, &mut y0, &mut y1);
     let mut chart = ChartBuilder::on(&main)
         .caption(title, (FONT, 28))
         .margin(20)

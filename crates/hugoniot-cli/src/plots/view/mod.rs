@@ -9,7 +9,9 @@ use anyhow::{Context, Result};
 use hugoniot::view::View;
 use plotters::prelude::*;
 
-use super::{draw_colorbar, ensure_font, padded_range, perr, tick_formatter, ColorMap};
+use super::{
+    draw_colorbar, ensure_font, equal_scales, padded_range, perr, tick_formatter, ColorMap,
+};
 use super::{FONT, HEIGHT, WIDTH};
 
 #[cfg(test)]
@@ -84,19 +86,7 @@ pub fn view_png(path: &Path, view: &View) -> Result<()> {
         ("mm", 1e3)
     };
     (x0, x1, y0, y1) = (x0 * s, x1 * s, y0 * s, y1 * s);
-    let (pw, ph) = (
-        (WIDTH - 190 - 20 - 100) as f64,
-        (HEIGHT - 60 - 60 - 20) as f64,
-    );
-    // Equal scales: widen the shorter range to the plot area's aspect ratio.
-    let (w, h) = (x1 - x0, y1 - y0);
-    if w / h > pw / ph {
-        let grow = 0.5 * (w * ph / pw - h);
-        (y0, y1) = (y0 - grow, y1 + grow);
-    } else {
-        let grow = 0.5 * (h * pw / ph - w);
-        (x0, x1) = (x0 - grow, x1 + grow);
-    }
+    let pw = equal_scales(&mut x0, &mut x1, &mut y0, &mut y1);
     let at = |p: &[f64; 3]| (dot(p, &r) * s, dot(p, &u) * s);
 
     let root = BitMapBackend::new(path, (WIDTH, HEIGHT)).into_drawing_area();
