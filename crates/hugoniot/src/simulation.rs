@@ -249,6 +249,13 @@ impl<const D: usize> Simulation<D> {
         if fe {
             self.stage_times.fe_elements += clock.lap();
         }
+        // The step these positions end (infinite outside a step): the contacts tell motion
+        // from geometry with it.
+        let step = if self.step_dt > 0.0 {
+            self.step_dt
+        } else {
+            f64::INFINITY
+        };
         for c in &mut self.fe_contacts {
             let p = &sph.particles;
             // The half-step velocities within a step (the FE nodes' are), else the state's.
@@ -264,7 +271,7 @@ impl<const D: usize> Simulation<D> {
                 &p.body,
                 n,
                 &mut self.fe[c.fe_body],
-                prm.dt,
+                step,
                 &mut sph.rates.acc,
             );
         }
@@ -385,6 +392,7 @@ impl<const D: usize> Simulation<D> {
                     let d: f64 = (0..3).map(|a| (body.x[n][a] - point[a]) * nrm[a]).sum();
                     if d.abs() < tol {
                         body.fixed[n][*axis] = true;
+                        body.on_symmetry_plane[n] = true;
                     }
                 }
             }

@@ -22,10 +22,13 @@ pub(crate) struct Face {
     pub half_depth: f64,
 }
 
-/// A body's exterior faces (element, local face), kept until an element erodes.
+/// A body's exterior faces (element, local face), kept until an element erodes; those on
+/// a symmetry plane left out.
 #[derive(Debug, Clone)]
 pub(crate) struct ExteriorFaces {
     faces: Vec<(u32, u8)>,
+    /// The position in `faces` of each face by its `key`.
+    index: HashMap<u32, u32>,
     failed_seen: usize,
 }
 
@@ -33,6 +36,7 @@ impl Default for ExteriorFaces {
     fn default() -> Self {
         ExteriorFaces {
             faces: Vec::new(),
+            index: HashMap::new(),
             failed_seen: usize::MAX,
         }
     }
@@ -46,12 +50,27 @@ impl ExteriorFaces {
         e * 8 + f as u32
     }
 
+    /// The face of the last `current` named `key`, if it is still there.
+    pub fn find(&self, key: u32) -> Option<u32> {
+        self.index.get(&key).copied()
+    }
+
     /// The faces of the elements still there, at the body's current positions.
     pub fn current(&mut self, fe: &FeBody) -> Vec<Face> {
         let failed = fe.failed();
         if failed != self.failed_seen {
             let alive: Vec<bool> = fe.elements.iter().map(|e| e.alive()).collect();
+            // (The faces on a symmetry plane are the cut, not a surface.)
             self.faces = fe.mesh.exterior_faces(&alive);
+            self.faces.retain(|&(e, f)| {
+                let c = &fe.mesh.elements[e as usize];
+                !FACES[f as usize]
+                    .iter()
+                    .all(|&l| fe.on_symmetry_plane[c[l] as usize])
+            });
+            self.index = (self.faces.iter().enumerate())
+                .map(|(i, &(e, f))| (e * 8 + f as u32, i as u32))
+                .collect();
             self.failed_seen = failed;
         }
         self.faces
@@ -180,11 +199,11 @@ pub(crate) struct PairForce {
 }
 
 impl PenaltyLaw {
-    /// The force on a secondary point at `xi` (mass `m`, velocity `v`), `d` in front of
-    /// face `f` (its nodes' velocities and masses in `fv`, `fm`), with the step `dt`
+    /// The force on a secondary point at `sp` on face `f` (mass `m`, velocity `v`), `d`
+    /// in front of it (its nodes' velocities and masses in `fv`, `fm`), with the step `dt`
     /// (infinite before the first: then no friction).
     ///
-    /// Normal: k (g - d) n, k = s max(K A^2 / V, m_c / t^2), m_c the reduced mass of the
+    /// Normal: k (g - d) n, n the surface's normal at `sp`, k = s max(K A^2 / V, m_c / t^2), m_c the reduced mass of the
     /// point and the face at its centre, t the law's `spring_time`. Tangential: the slip
     /// v_t = (v - sum w_c v_c) minus its normal part meets F_t = -min(mu |F_n|, m_r |v_t| /
     /// dt) v_t / |v_t|, m_r the reduced mass of the point and the face at the projection
@@ -195,7 +214,7 @@ impl PenaltyLaw {
     pub fn pair(
         &self,
         f: &Face,
-        xi: [f64; 3],
+        sp: &SurfacePoint,
         d: f64,
         m: f64,
         v: [f64; 3],
@@ -204,8 +223,7 @@ impl PenaltyLaw {
         dt: f64,
     ) -> PairForce {
         let stepping = dt.is_finite() && dt > 0.0;
-        let xp: [f64; 3] = std::array::from_fn(|a| xi[a] - d * f.normal[a]);
-        let w = bilinear_weights(&f.p, xp);
+        let w = sp.w;
         // The pair's reduced mass: the secondary node's and the face's at the projection
         // point (a force there moves the face as a mass 1 / sum_c w_c^2 / m_c would), for
         // the friction's cap; the stiffness takes it at the face's centre (w_c = 1/4), so
@@ -241,7 +259,7 @@ impl PenaltyLaw {
         }
         let delta = self.gap - d;
         let fn_ = k * delta;
-        let mut force = f.normal.map(|n| fn_ * n);
+        let mut force = sp.normal.map(|n| fn_ * n);
         let mut dissipated = 0.0;
         if self.friction > 0.0 && stepping {
             let mut vr = v;
@@ -251,8 +269,8 @@ impl PenaltyLaw {
                     vr[a] -= w[c] * fv[n][a];
                 }
             }
-            let vn = dot(vr, f.normal);
-            let vt: [f64; 3] = std::array::from_fn(|a| vr[a] - vn * f.normal[a]);
+            let vn = dot(vr, sp.normal);
+            let vt: [f64; 3] = std::array::from_fn(|a| vr[a] - vn * sp.normal[a]);
             let slip = hex::norm(vt);
             if slip > 0.0 {
                 let ft = (self.friction * fn_.abs()).min(slip / (inv_mr * dt));
@@ -271,36 +289,98 @@ impl PenaltyLaw {
     }
 }
 
-/// The bilinear shape functions of a quadrilateral face (corners in `FACES` order,
-/// natural coordinates (-1,-1), (1,-1), (1,1), (-1,1)) at the point of its surface
-/// nearest `xp`: Gauss-Newton on the bilinear map, clamped to the face.
-pub(crate) fn bilinear_weights(p: &[[f64; 3]; 4], xp: [f64; 3]) -> [f64; 4] {
-    const C: [[f64; 2]; 4] = [[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]];
-    let shape = |s: f64, t: f64| C.map(|c| 0.25 * (1.0 + c[0] * s) * (1.0 + c[1] * t));
+/// The point of a face's bilinear surface nearest a secondary point, where its forces act.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SurfacePoint {
+    /// The shape functions there.
+    pub w: [f64; 4],
+    /// The surface's unit normal there (on the face's outward side).
+    pub normal: [f64; 3],
+    /// The secondary point's signed distance from it along the normal, m.
+    pub d: f64,
+}
+
+/// The point of face `f`'s bilinear surface nearest `xi`, its normal and the distance.
+/// Measured so, the penetration's rate is the relative velocity of the point and the
+/// surface point along the normal (the surface's own tangents and the normal's turning
+/// give nothing to first order), which is what the shape-function forces on the nodes
+/// and the force on the point do work at: the springs then conserve energy however the
+/// face warps, where a distance from the face's mean plane would not (a corner node
+/// driven along the normal moves that plane by three quarters of its motion there).
+pub(crate) fn surface_point(f: &Face, xi: [f64; 3]) -> SurfacePoint {
+    let (st, ds, dt) = bilinear_nearest(&f.p, xi);
+    let w = bilinear_shape(st[0], st[1]);
+    let xs: [f64; 3] = std::array::from_fn(|a| (0..4).map(|k| w[k] * f.p[k][a]).sum());
+    let mut n = cross(ds, dt);
+    let len = hex::norm(n);
+    if len > 0.0 && dot(n, f.normal) > 0.0 {
+        n = n.map(|v| v / len);
+    } else if len > 0.0 {
+        n = n.map(|v| -v / len);
+    } else {
+        n = f.normal;
+    }
+    SurfacePoint {
+        w,
+        normal: n,
+        d: dot(sub(xi, xs), n),
+    }
+}
+
+const CORNERS: [[f64; 2]; 4] = [[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]];
+
+fn bilinear_shape(s: f64, t: f64) -> [f64; 4] {
+    CORNERS.map(|c| 0.25 * (1.0 + c[0] * s) * (1.0 + c[1] * t))
+}
+
+/// The natural coordinates of the point of the bilinear surface over `p` nearest `x`
+/// (Gauss-Newton, clamped to the face) and the surface's tangents there.
+fn bilinear_nearest(p: &[[f64; 3]; 4], x: [f64; 3]) -> ([f64; 2], [f64; 3], [f64; 3]) {
     let (mut s, mut t) = (0.0f64, 0.0f64);
-    for _ in 0..4 {
-        let n = shape(s, t);
-        let mut r = [0.0; 3];
+    let tangents = |s: f64, t: f64| {
         let mut ds = [0.0; 3];
         let mut dt = [0.0; 3];
         for k in 0..4 {
+            let c = CORNERS[k];
             for a in 0..3 {
-                r[a] += n[k] * p[k][a];
-                ds[a] += 0.25 * C[k][0] * (1.0 + C[k][1] * t) * p[k][a];
-                dt[a] += 0.25 * C[k][1] * (1.0 + C[k][0] * s) * p[k][a];
+                ds[a] += 0.25 * c[0] * (1.0 + c[1] * t) * p[k][a];
+                dt[a] += 0.25 * c[1] * (1.0 + c[0] * s) * p[k][a];
             }
         }
-        let r = sub(r, xp);
+        (ds, dt)
+    };
+    for _ in 0..4 {
+        let n = bilinear_shape(s, t);
+        let (ds, dt) = tangents(s, t);
+        let r: [f64; 3] =
+            std::array::from_fn(|a| (0..4).map(|k| n[k] * p[k][a]).sum::<f64>() - x[a]);
         let (a11, a12, a22) = (dot(ds, ds), dot(ds, dt), dot(dt, dt));
         let (b1, b2) = (-dot(ds, r), -dot(dt, r));
         let det = a11 * a22 - a12 * a12;
         if det.abs() < f64::MIN_POSITIVE {
             break;
         }
-        s = (s + (a22 * b1 - a12 * b2) / det).clamp(-1.0, 1.0);
-        t = (t + (a11 * b2 - a12 * b1) / det).clamp(-1.0, 1.0);
+        let (s1, t1) = (
+            (s + (a22 * b1 - a12 * b2) / det).clamp(-1.0, 1.0),
+            (t + (a11 * b2 - a12 * b1) / det).clamp(-1.0, 1.0),
+        );
+        let step = (s1 - s).abs() + (t1 - t).abs();
+        (s, t) = (s1, t1);
+        if step < 1e-13 {
+            break;
+        }
     }
-    shape(s, t)
+    let (ds, dt) = tangents(s, t);
+    ([s, t], ds, dt)
+}
+
+/// The bilinear shape functions of a quadrilateral face (corners in `FACES` order,
+/// natural coordinates (-1,-1), (1,-1), (1,1), (-1,1)) at the point of its surface
+/// nearest `xp`: Gauss-Newton on the bilinear map, clamped to the face.
+#[cfg(test)]
+pub(crate) fn bilinear_weights(p: &[[f64; 3]; 4], xp: [f64; 3]) -> [f64; 4] {
+    let (st, _, _) = bilinear_nearest(p, xp);
+    bilinear_shape(st[0], st[1])
 }
 
 #[cfg(test)]
@@ -354,32 +434,18 @@ mod tests {
         // (t = 1 s: the segment stiffness 100 N/m is above m / t^2; the step dt = 0.05 s
         // keeps k dt^2 / m = 0.25 under the stability cap.) Sliding fast:
         // |F_t| = mu F_n, against the slip.
-        let r = law.pair(
-            &face,
-            [0.5, 0.5, 0.05],
-            0.05,
-            1.0,
-            [10.0, 0.0, 0.0],
-            &fv,
-            &fm,
-            0.05,
-        );
+        let sp = surface_point(&face, [0.5, 0.5, 0.05]);
+        assert!((sp.d - 0.05).abs() < 1e-15 && sp.normal == [0.0, 0.0, 1.0]);
+        let r = law.pair(&face, &sp, 0.05, 1.0, [10.0, 0.0, 0.0], &fv, &fm, 0.05);
         let fn_ = r.force[2];
         assert!((fn_ - 100.0 * 0.05).abs() < 1e-9, "{fn_}");
         assert!((r.force[0] + 0.5 * fn_).abs() < 1e-12, "{:?}", r.force);
         assert!(r.dissipated > 0.0);
         // Slow: the cap m |v_t| / dt stops the slip in one step, no more; the work is the
         // kinetic energy of the slip.
-        let r = law.pair(
-            &face,
-            [0.5, 0.5, 0.05],
-            0.05,
-            1.0,
-            [1e-4, 0.0, 0.0],
-            &fv,
-            &fm,
-            0.05,
-        );
+        let sp = surface_point(&face, [0.5, 0.5, 0.05]);
+        assert!((sp.d - 0.05).abs() < 1e-15 && sp.normal == [0.0, 0.0, 1.0]);
+        let r = law.pair(&face, &sp, 0.05, 1.0, [1e-4, 0.0, 0.0], &fv, &fm, 0.05);
         assert!((r.force[0] + 1e-4 / 0.05).abs() < 1e-12, "{:?}", r.force);
         assert!(
             (r.dissipated - 0.5 * 1e-8).abs() < 1e-20,
@@ -387,9 +453,11 @@ mod tests {
             r.dissipated
         );
         // No friction before the first step.
+        let sp = surface_point(&face, [0.5, 0.5, 0.05]);
+        assert!((sp.d - 0.05).abs() < 1e-15 && sp.normal == [0.0, 0.0, 1.0]);
         let r = law.pair(
             &face,
-            [0.5, 0.5, 0.05],
+            &sp,
             0.05,
             1.0,
             [10.0, 0.0, 0.0],

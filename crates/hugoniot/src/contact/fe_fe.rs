@@ -5,7 +5,7 @@
 //! k = s max(K A^2 / V, m / dt^2) and the friction law of the SPH-FE contact
 //! (`fe_faces`). The faces and nodes are those of the elements still there.
 
-use super::fe_faces::{ExteriorFaces, FaceGrid, PenaltyLaw};
+use super::fe_faces::{surface_point, ExteriorFaces, FaceGrid, PenaltyLaw};
 use crate::fe::FeBody;
 
 /// One `[[contacts]]` entry between two FE bodies.
@@ -123,11 +123,17 @@ fn pass(
             continue;
         }
         let xi = s.x[n];
-        let Some((d, fi)) = grid.nearest(faces, xi, |_| false) else {
+        // (Found by its distance from the face's plane; the spring takes it from the
+        // face's surface.)
+        let Some((_, fi)) = grid.nearest(faces, xi, |_| false) else {
             continue;
         };
         let f = &faces[fi as usize];
-        let r = law.pair(f, xi, d, s.mass[n], s.v[n], &m.v, &m.mass, dt);
+        let sp = surface_point(f, xi);
+        if sp.d >= law.gap {
+            continue;
+        }
+        let r = law.pair(f, &sp, sp.d, s.mass[n], s.v[n], &m.v, &m.mass, dt);
         out.energy += r.spring_energy;
         out.dissipated += r.dissipated;
         out.active += 1;

@@ -3,14 +3,17 @@
 //! the secondary nodes (as OpenRadioss' TYPE7 interface takes SPH particles).
 //!
 //! Each step, every particle within the gap g of an exterior face, on its outer side or
-//! less than half the element's thickness behind it, is projected onto the face's plane;
-//! where the projection falls inside the face, the penetration delta = g - d (d the
-//! signed distance from the face, outward positive) gives the force k delta along the
-//! face's outward normal on the particle, and minus that force on the face's four nodes,
-//! shared by the bilinear shape functions at the projection point (so that the forces sum
-//! to zero and the moments about the projection point too). A particle that sees several
-//! faces takes the nearest. The faces are those of the elements still there: they are
-//! found again when an element erodes.
+//! less than half the element's thickness behind it, whose projection on the face's plane
+//! falls inside the face, is in contact with it; a particle that sees several faces takes
+//! the nearest. The penetration delta = g - d is measured from the point of the face's
+//! bilinear surface nearest the particle, along the surface's normal there
+//! (`fe_faces::surface_point`); it gives the force k delta along that normal on the
+//! particle, and minus that force on the face's four nodes, shared by the shape functions
+//! at that point (so that the forces sum to zero, and the spring has a potential however
+//! the face warps). The faces are those of the elements still there: they are found again
+//! when an element erodes. Depth that geometry makes (an initial penetration, an entry
+//! round an edge, a change of face at a fold or an erosion) is kept as an offset the
+//! spring does not push back (`SphFeContact::apply`).
 //!
 //! The stiffness is k = s max(K A^2 / V, mu / dt^2), s the scenario's `stiffness` (0.1 by
 //! default, seed 002's penalty factor), K = rho c^2 the bulk modulus of the face's element,
@@ -31,11 +34,9 @@
 //! reverses the slip (`fe_faces::PenaltyLaw::pair`); its work is counted in
 //! `friction_work`.
 
-use super::fe_faces::{ExteriorFaces, FaceGrid, PenaltyLaw};
+use super::fe_faces::{surface_point, ExteriorFaces, FaceGrid, PenaltyLaw};
+use crate::fe::hex::dot as hex_dot;
 
-/// The deepest a particle entering contact is taken to be, as a fraction of the gap: what
-/// is beyond it is an initial penetration, not pushed back.
-const ENTRY_DEPTH: f64 = 0.25;
 use crate::fe::FeBody;
 
 /// One `[[contacts]]` entry between an SPH body and an FE body.
@@ -64,15 +65,13 @@ pub struct SphFeContact {
     /// The time of the springs' mass-scaled stiffness: the first step, s (infinite
     /// before it).
     pub spring_time: f64,
-    /// Per particle: the penetration found when faces appeared under it (an element
-    /// eroded), which the spring does not push back, m, and its penetration at the last
-    /// evaluation, m.
+    /// Per particle: the part of its penetration that came from jumps in geometry (an
+    /// initial penetration, an edge, a fold, an erosion), which the spring does not push
+    /// back, m, and its penetration at the last evaluation (0 out of contact), m.
     pub offset: Vec<f64>,
     pub last: Vec<f64>,
     /// The face (`ExteriorFaces::key`) each particle pressed on at the last evaluation.
     pub face: Vec<u32>,
-    /// The FE body's eroded elements at the last evaluation (`u64::MAX` before the first).
-    pub failed_seen: u64,
 }
 
 impl SphFeContact {
@@ -92,7 +91,6 @@ impl SphFeContact {
             offset: Vec::new(),
             last: Vec::new(),
             face: Vec::new(),
-            failed_seen: u64::MAX,
         }
     }
 
@@ -106,7 +104,6 @@ impl SphFeContact {
         c.vec(&mut self.offset);
         c.vec(&mut self.last);
         c.vec(&mut self.face);
-        c.val(&mut self.failed_seen);
     }
 
     /// With Coulomb friction of coefficient `mu`.
@@ -144,16 +141,10 @@ impl SphFeContact {
             spring_time: self.spring_time,
             reduced_mass: true,
         };
-        // Faces that appeared (an element eroded) can find particles already deep in
-        // their gap: that penetration is not pushed back (it would give the particle the
-        // energy of a spring it never compressed), only what the particle adds to it, as
-        // LS-DYNA's contacts treat initial penetrations (IGNORE = 1).
-        let failed = fe.failed() as u64;
-        let new_faces = self.failed_seen != u64::MAX && failed != self.failed_seen;
-        self.failed_seen = failed;
         self.offset.resize(n, 0.0);
         self.last.resize(n, 0.0);
         self.face.resize(n, u32::MAX);
+        let stepping = dt.is_finite() && dt > 0.0;
         let mut total = [0.0; 3];
         let mut active = 0;
         let mut energy = 0.0;
@@ -163,26 +154,51 @@ impl SphFeContact {
                 continue;
             }
             let xi = [x[i][0], x[i][1], x[i][2]];
-            let Some((d, fi)) = grid.nearest(&faces, xi, |_| false) else {
+            // The face is found by the distance from its plane; the depth is taken from
+            // its surface (`surface_point`).
+            let found = grid.nearest(&faces, xi, |_| false).and_then(|(_, fi)| {
+                let sp = surface_point(&faces[fi as usize], xi);
+                (sp.d < self.gap).then_some((sp, fi))
+            });
+            let Some((sp, fi)) = found else {
                 self.offset[i] = 0.0;
                 self.last[i] = 0.0;
                 self.face[i] = u32::MAX;
                 continue;
             };
-            let delta = self.gap - d;
+            let delta = self.gap - sp.d;
+            let f = &faces[fi as usize];
+            let vi = [v[i][0], v[i][1], v[i][2]];
+            // Where the face changed, the depth's jump is geometry, not motion: the
+            // particle came round an edge, changed to a face of a fold, or found faces an
+            // erosion exposed. That jump (the depth under the new face less that under
+            // the old one's plane now, or, where the old face eroded, less what the
+            // particle's approach to the new one made) goes into the offset, which the
+            // spring does not push back (LS-DYNA's IGNORE = 1 for initial penetrations),
+            // and a jump down takes it out again first: the spring's compression is
+            // continuous, and a particle sliding over facets does not ratchet its offset
+            // up. Before the first step everything found is an initial penetration.
             let key = self.faces.key(fi);
-            if self.last[i] <= 0.0 {
-                // Entering contact: a particle that arrives from in front crosses the gap's
-                // edge within a step (a fraction of a millimetre at these speeds); one
-                // found deeper came round an edge or through a hole behind the face.
-                self.offset[i] = (delta - ENTRY_DEPTH * self.gap).max(0.0);
-            } else if new_faces && key != self.face[i] {
-                // Under faces an erosion exposed: the spring keeps the compression it
-                // had, the jump in depth is not pushed back. (Not on every change of face:
-                // a particle sliding over a faceted surface would ratchet its offset up
-                // and sink through.)
-                let pressed = (self.last[i] - self.offset[i]).max(0.0);
-                self.offset[i] = (delta - pressed).max(0.0);
+            let approach = || {
+                let mut vr = vi;
+                for &node in &f.nodes {
+                    for a in 0..3 {
+                        vr[a] -= 0.25 * fe.v[node as usize][a];
+                    }
+                }
+                -hex_dot(vr, sp.normal) * dt
+            };
+            if !stepping {
+                self.offset[i] = delta;
+            } else if self.last[i] <= 0.0 {
+                // Entering contact: from in front, the depth is what the approach made.
+                self.offset[i] = (delta - approach().max(0.0)).max(0.0);
+            } else if key != self.face[i] {
+                let before = match self.faces.find(self.face[i]) {
+                    Some(o) => self.gap - surface_point(&faces[o as usize], xi).d,
+                    None => self.last[i] + approach(),
+                };
+                self.offset[i] = (self.offset[i] + delta - before).max(0.0);
             }
             self.face[i] = key;
             self.last[i] = delta;
@@ -191,11 +207,8 @@ impl SphFeContact {
                 self.offset[i] = delta.max(0.0);
                 continue;
             }
-            let d = d + self.offset[i];
-            let f = &faces[fi as usize];
             let m = mass[i];
-            let vi = [v[i][0], v[i][1], v[i][2]];
-            let r = law.pair(f, xi, d, m, vi, &fe.v, &fe.mass, dt);
+            let r = law.pair(f, &sp, sp.d + self.offset[i], m, vi, &fe.v, &fe.mass, dt);
             energy += r.spring_energy;
             dissipated += r.dissipated;
             active += 1;

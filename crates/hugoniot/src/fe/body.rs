@@ -219,6 +219,9 @@ pub struct FeBody {
     pub force: Vec<[f64; 3]>,
     /// Velocity components held at zero (clamps, symmetry planes).
     pub fixed: Vec<[bool; 3]>,
+    /// The nodes on a symmetry plane: a face of four of them is the cut, not a surface of
+    /// the body (no contact acts on it).
+    pub on_symmetry_plane: Vec<bool>,
     pub elements: Vec<Element>,
     pub hourglass: Hourglass,
     pub bulk: BulkViscosity,
@@ -310,6 +313,7 @@ impl FeBody {
             mass,
             force: vec![[0.0; 3]; n],
             fixed: vec![[false; 3]; n],
+            on_symmetry_plane: vec![false; n],
             elements,
             hourglass,
             bulk,
