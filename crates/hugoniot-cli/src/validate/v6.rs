@@ -243,6 +243,31 @@ pub fn v6(set: Settings, dir: &Path, rows: &mut Vec<Row>) -> Result<()> {
         eprintln!("V6: the full (not halved) capsule at 25 m/s ...");
         let d = dir.join("capsule_25_full_model");
         let full = run_case(&reduced("capsule_25", REDUCED_END, true)?, &d, set)?;
+        // Judged while the shell is whole: the wall impulse at the half model's first
+        // failure. Once elements erode, the full model's two halves tear apart at
+        // different steps (an element at the tensile strength erodes on one side a step
+        // before its mirror image, from round-off), which a half model cannot show: the
+        // figures at the end are given beside, not judged.
+        let t_fail = metric(&half, "fe.capsule.first_failure_time").unwrap_or(REDUCED_END);
+        let impulse_at = |run: &str| -> Result<f64> {
+            let cols = super::csv_columns(
+                &dir.join(run).join("walls/wall.csv"),
+                &["time_s", "impulse_normal_Ns"],
+            )?;
+            interpolate(&cols[0], &cols[1], t_fail)
+        };
+        rows.push(Row {
+            case: "V6",
+            quantity: format!(
+                "25 m/s: half model against the full model, normal wall impulse at the first failure ({:.2} ms)",
+                t_fail * 1e3
+            ),
+            unit: "N s",
+            computed: 2.0 * impulse_at("capsule_25")?,
+            reference: Some(impulse_at("capsule_25_full_model")?),
+            check: Check::Relative(0.02),
+            seed: None,
+        });
         for (k, what, unit, scale) in [
             (
                 "wall.wall.impulse_normal",
@@ -269,18 +294,36 @@ pub fn v6(set: Settings, dir: &Path, rows: &mut Vec<Row>) -> Result<()> {
             } else {
                 1.0
             };
+            let computed = factor * metric(&half, k)? * scale;
+            let reference = metric(&full, k)? * scale;
             rows.push(Row {
                 case: "V6",
-                quantity: format!("25 m/s: half model against the full model, {what}"),
+                quantity: format!(
+                    "25 m/s: half model against the full model at {:.0} ms, {what} (full model {reference:.4} {unit})",
+                    REDUCED_END * 1e3
+                ),
                 unit,
-                computed: factor * metric(&half, k)? * scale,
-                reference: Some(metric(&full, k)? * scale),
-                check: Check::Relative(0.02),
+                computed,
+                reference: None,
+                check: Check::Info,
                 seed: None,
             });
         }
     }
     Ok(())
+}
+
+/// `y` at `t` on the series (`ts`, `y`), linear between samples.
+fn interpolate(ts: &[f64], y: &[f64], t: f64) -> Result<f64> {
+    let k = ts.partition_point(|&s| s < t);
+    if ts.is_empty() || k >= ts.len() {
+        return Err(anyhow!("V6: the wall record ends before {t} s"));
+    }
+    if k == 0 {
+        return Ok(y[0]);
+    }
+    let w = (t - ts[k - 1]) / (ts[k] - ts[k - 1]);
+    Ok(y[k - 1] + w * (y[k] - y[k - 1]))
 }
 
 #[cfg(test)]

@@ -107,6 +107,8 @@ fn a_filled_shell_at_rest_stays_at_rest() {
 #[test]
 fn no_particle_crosses_an_intact_shell() {
     let mut sim = capsule(10.0, 0, r#"{ model = "none" }"#);
+    let e0 = sim.energies().total();
+    let ke0 = sim.energies().kinetic;
     let mut active = 0usize;
     advance_to(&mut sim, 3.0e-3, |s| {
         active = active.max(s.fe_contacts[0].active)
@@ -114,6 +116,17 @@ fn no_particle_crosses_an_intact_shell() {
     assert!(
         active > 20,
         "the water never pressed on the shell ({active} in contact)"
+    );
+    // The springs between the water and the bending, flattening shell have a potential
+    // (the penetration is measured on the faces' surfaces, docs/theory.md section 15.4):
+    // the balance of water, shell, springs and wall holds within V6's 1% (it measures
+    // -0.35%, a loss whose cause is not yet found; the V6 reduced cases lose 0.04-0.09%).
+    let drift = (sim.energies().total() - e0) / ke0;
+    eprintln!("capsule at 10 m/s: energy drift {:+.4}%", 100.0 * drift);
+    assert!(
+        drift.abs() < 1.0e-2,
+        "energy balance off by {:+.3}% of the initial kinetic energy",
+        100.0 * drift
     );
     let b = &sim.fe[0];
     assert_eq!(b.failed(), 0);
