@@ -199,6 +199,28 @@ pub(crate) struct PairForce {
 }
 
 impl PenaltyLaw {
+    /// The law of a contact with these constants at a step `dt` (infinite outside a
+    /// step): the springs' time `spring_time` is the first step's, set then and kept.
+    pub fn for_step(
+        stiffness: f64,
+        gap: f64,
+        friction: f64,
+        spring_time: &mut f64,
+        dt: f64,
+        reduced_mass: bool,
+    ) -> Self {
+        if !spring_time.is_finite() && dt.is_finite() && dt > 0.0 {
+            *spring_time = dt;
+        }
+        PenaltyLaw {
+            stiffness,
+            gap,
+            friction,
+            spring_time: *spring_time,
+            reduced_mass,
+        }
+    }
+
     /// The force on a secondary point at `sp` on face `f` (mass `m`, velocity `v`), `d`
     /// in front of it (its nodes' velocities and masses in `fv`, `fm`), with the step `dt`
     /// (infinite before the first: then no friction).

@@ -62,16 +62,14 @@ impl FeFeContact {
             let (lo, hi) = fe.split_at_mut(i);
             (&mut hi[0], &mut lo[j])
         };
-        if !self.spring_time.is_finite() && dt.is_finite() && dt > 0.0 {
-            self.spring_time = dt;
-        }
-        let law = PenaltyLaw {
-            stiffness: self.stiffness,
-            gap: self.gap,
-            friction: self.friction,
-            spring_time: self.spring_time,
-            reduced_mass: false,
-        };
+        let law = PenaltyLaw::for_step(
+            self.stiffness,
+            self.gap,
+            self.friction,
+            &mut self.spring_time,
+            dt,
+            false,
+        );
         let fa = self.faces[0].current(a);
         let fb = self.faces[1].current(b);
         let nodes = |faces: &[super::fe_faces::Face], len: usize| {

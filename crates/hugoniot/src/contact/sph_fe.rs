@@ -131,16 +131,14 @@ impl SphFeContact {
         assert!(D == 3, "SPH-FE contact is three-dimensional");
         let faces = self.faces.current(fe);
         let grid = FaceGrid::new(&faces, self.gap);
-        if !self.spring_time.is_finite() && dt.is_finite() && dt > 0.0 {
-            self.spring_time = dt;
-        }
-        let law = PenaltyLaw {
-            stiffness: self.stiffness,
-            gap: self.gap,
-            friction: self.friction,
-            spring_time: self.spring_time,
-            reduced_mass: true,
-        };
+        let law = PenaltyLaw::for_step(
+            self.stiffness,
+            self.gap,
+            self.friction,
+            &mut self.spring_time,
+            dt,
+            true,
+        );
         self.offset.resize(n, 0.0);
         self.last.resize(n, 0.0);
         self.face.resize(n, u32::MAX);
